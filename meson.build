@@ -35,6 +35,9 @@ fc = meson.get_compiler('fortran')
 if fc.get_id() == 'gcc'
   finclude = run_command(fc.cmd_array() + ['-print-file-name=finclude'], check: true).stdout().strip()
   add_project_arguments('-nostdinc', '-fintrinsic-modules-path', finclude, language: 'fortran')
+  # Let the pair helpers (pair_kernel, viscosity: ~45 insns, above GCC's default limit of
+  # automatic inlining) be inlined into the pair loops, across modules (LTO).
+  add_project_arguments('--param=max-inline-insns-auto=64', language: 'fortran')
 endif
 
 subdir('fortran')

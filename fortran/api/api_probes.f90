@@ -247,6 +247,6 @@ end subroutine set_threads
 subroutine build_info(text)
  use, intrinsic :: iso_fortran_env, only: compiler_version, compiler_options
  implicit none
- character(len=512), intent(out) :: text
+ character(len=2048), intent(out) :: text
  text = compiler_version()//' | '//compiler_options()
 end subroutine build_info

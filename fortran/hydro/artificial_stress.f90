@@ -20,9 +20,10 @@
 module sph_artificial_stress
  use sph_kinds, only: dp, min_parallel
  use kernel_cubic, only: shape_f
+ use utils_tensor, only: voigt_dot
  implicit none
  private
- public :: artificial_stress, principal_axes, pair_factor
+ public :: artificial_stress, principal_axes, pair_factor, art_pair_terms
 
 contains
 
@@ -153,5 +154,17 @@ contains
   pair_factor = shape_f(0.5_dp*(spacing_i + spacing_j)*hinv)
   if (pair_factor > 0.0_dp) pair_factor = (shape_f(q)/pair_factor)**nexp
  end function pair_factor
+
+ !> The pair's artificial-stress terms: a_i += m_j f_ij^n (R_i + R_j) . grad_i W_ij and
+ !! de_i/dt -= m_j f_ij^n v_ij . R_i . grad_i W_ij, given mf = m_j f_ij^n [g].
+ pure subroutine art_pair_terms(mf, ri, rj, gw, dv, ai, dei)
+  real(dp), intent(in) :: mf, ri(6), rj(6), gw(3), dv(3)
+  real(dp), intent(inout) :: ai(3), dei
+  real(dp) :: rij(6), tg(3)
+  rij = mf*(ri + rj)
+  ai = ai + voigt_dot(rij, gw)
+  tg = voigt_dot(mf*ri, gw)
+  dei = dei - (dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
+ end subroutine art_pair_terms
 
 end module sph_artificial_stress

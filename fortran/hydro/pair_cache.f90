@@ -35,10 +35,11 @@ module pair_cache
 contains
 
  !> The force pass's neighbour data of n particles (strength: ns = n; art: nr = n).
- subroutine build_force_cache(n, ndim, ns, nr, balsara, x, v, h, m, rho, p, cs, divv, curlv, &
-                              s, rart, gl, cache)
+ subroutine build_force_cache(n, ndim, ns, nr, balsara, with_p, x, v, h, m, rho, p, cs, divv, &
+                              curlv, s, rart, gl, cache)
   integer, intent(in) :: n, ndim, ns, nr
   logical, intent(in) :: balsara
+  logical, intent(in) :: with_p          !< keep the row c_p (the passes that read P itself)
   real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n), rho(n), p(n), cs(n), divv(n), curlv(n)
   real(dp), intent(in) :: s(6,ns), rart(6,nr)
   type(ghost_list), intent(in) :: gl      !< ghosts: columns n+1 .. n+gl%n
@@ -46,12 +47,12 @@ contains
   integer :: i, nt
 
   nt = n + gl%n
-  allocate(cache%hot(n_force_rows,nt))
+  allocate(cache%hot(merge(n_force_rows, c_p - 1, with_p),nt))   ! c_p is the last row
   if (ns == n) allocate(cache%s(6,nt), cache%srho2(6,nt))
   if (nr == n) allocate(cache%rart(6,nt), cache%spacing(nt))
   if (nr == n) cache%spacing(1:n) = (m/rho)**(1.0_dp/ndim)
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
-  !$omp shared(n, ns, nr, balsara, x, v, h, m, rho, p, cs, divv, curlv, s, rart, cache)
+  !$omp shared(n, ns, nr, balsara, with_p, x, v, h, m, rho, p, cs, divv, curlv, s, rart, cache)
   do i = 1, n
    cache%hot(c_x:c_x+2,i) = x(:,i)
    cache%hot(c_v:c_v+2,i) = v(:,i)
@@ -62,7 +63,7 @@ contains
    cache%hot(c_cs,i) = cs(i)
    cache%hot(c_fbal,i) = balsara_factor(balsara, divv(i), curlv(i), cs(i), h(i))
    cache%hot(c_vol,i) = m(i)/rho(i)
-   cache%hot(c_p,i) = p(i)
+   if (with_p) cache%hot(c_p,i) = p(i)
    if (ns == n) then
     cache%s(:,i) = s(:,i)
     cache%srho2(:,i) = s(:,i)/(rho(i)*rho(i))

@@ -31,7 +31,7 @@ module pass2_mls
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, &
                        c_p
  use viscosity, only: viscosity_params, pair_viscosity
- use sph_artificial_stress, only: pair_factor
+ use sph_artificial_stress, only: pair_factor, art_pair_terms
  use sph_kinematics, only: velocity_rates
  use sph_mls, only: mls_shape_gradient, max_basis
  use utils_tensor, only: voigt_dot, voigt_contract
@@ -61,7 +61,7 @@ contains
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused, else read
   real(dp) :: sigma, kappa, dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
-              rij(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, &
+              rij(6), ri(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, &
               pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi
   logical :: mls_i, mls_j
   integer(i8) :: k
@@ -74,12 +74,13 @@ contains
   !$omp shared(fused, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &
   !$omp private(hinv, hd, vdotx, muabs, pij, pri, ai, dei, mumax, mj, fij, w, voli, rowm, hi) &
-  !$omp private(mls_i, mls_j)
+  !$omp private(mls_i, mls_j, ri)
   do i = 1, n
    hi = cache%hot(c_h,i)
    pri = cache%hot(c_prho2,i)
    sgi = 0.0_dp
    if (strength) sgi = cache%srho2(:,i)
+   if (art) ri = cache%rart(:,i)
    ai = 0.0_dp
    asd = 0.0_dp
    rowm = 0.0_dp
@@ -111,13 +112,9 @@ contains
                         cache%hot(c_fbal,i), cache%hot(c_fbal,j), cache%hot(c_rho,i), &
                         cache%hot(c_rho,j), pij, muabs)
     mumax = max(mumax, muabs)
-    if (art) then
-     fij = pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
-     rij = (mj*fij)*(cache%rart(:,i) + cache%rart(:,j))
-     ai = ai + voigt_dot(rij, gw)
-     tg = voigt_dot((mj*fij)*cache%rart(:,i), gw)
-     dei = dei - (dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
-    endif
+    if (art) call art_pair_terms(mj*pair_factor(cache%spacing(i), cache%spacing(j), &
+                                                r2*rinv*hinv, hinv, nexp), &
+                                 ri, cache%rart(:,j), gw, dv, ai, dei)
     ! Each particle's stress acts through its own method's gradient: MLS, with
     ! g1 = grad phi_j(x_i) and g2 = grad phi_i(x_j) (force in asd), or SPH (eq. 8);
     ! either part is antisymmetric on its own, so methods may differ per material.

@@ -27,7 +27,7 @@ module pass2_sph
  use pair_kernel, only: pair_h, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol
  use viscosity, only: viscosity_params, pair_viscosity
- use sph_artificial_stress, only: pair_factor
+ use sph_artificial_stress, only: pair_factor, art_pair_terms
  use sph_kinematics, only: velocity_rates
  use utils_tensor, only: voigt_dot
  implicit none
@@ -51,7 +51,7 @@ contains
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused (strength)
-  real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), &
+  real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), ri(6), &
               r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij
   integer(i8) :: k
   integer :: i, j, c, nn
@@ -61,11 +61,12 @@ contains
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, sigma, a, dedt) &
   !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &
-  !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij)
+  !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij, ri)
   do i = 1, n
    pri = cache%hot(c_prho2,i)
    sgi = 0.0_dp
    if (strength) sgi = cache%srho2(:,i)
+   if (art) ri = cache%rart(:,i)
    ai = 0.0_dp
    dei = 0.0_dp
    mumax = 0.0_dp
@@ -93,13 +94,9 @@ contains
                         cache%hot(c_fbal,i), cache%hot(c_fbal,j), cache%hot(c_rho,i), &
                         cache%hot(c_rho,j), pij, muabs)
     mumax = max(mumax, muabs)
-    if (art) then
-     fij = pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
-     rij = (mj*fij)*(cache%rart(:,i) + cache%rart(:,j))
-     ai = ai + voigt_dot(rij, gw)
-     tg = voigt_dot((mj*fij)*cache%rart(:,i), gw)
-     dei = dei - (dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
-    endif
+    if (art) call art_pair_terms(mj*pair_factor(cache%spacing(i), cache%spacing(j), &
+                                                r2*rinv*hinv, hinv, nexp), &
+                                 ri, cache%rart(:,j), gw, dv, ai, dei)
     prij = pri + cache%hot(c_prho2,j) + pij
     ai = ai - mj*prij*gw
     dei = dei + mj*(pri + 0.5_dp*pij)*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))

@@ -32,7 +32,7 @@ module pass2_stress_difference
  use pair_kernel, only: pair_h, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_cs, c_fbal, c_vol, c_p
  use viscosity, only: viscosity_params, pair_viscosity
- use sph_artificial_stress, only: pair_factor
+ use sph_artificial_stress, only: pair_factor, art_pair_terms
  use sph_renormalise, only: surface_weight
  use utils_tensor, only: voigt_dot, voigt_contract
  implicit none
@@ -56,8 +56,8 @@ contains
   real(dp), intent(in) :: gradv(3,3,*)   !< renormalised dv^a/dx^b [1/us] (pass 1, strength)
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
   real(dp) :: sigma, dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
-              sgs(6), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, ai(3), dei, mumax, mj, fij, &
-              pi_, rhoi, vj
+              ri(6), si(6), sj(6), sgs(6), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, ai(3), &
+              dei, mumax, mj, fij, pi_, rhoi, vj
   integer(i8) :: k
   integer :: i, j
 
@@ -66,7 +66,7 @@ contains
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, bmat, divv, gradv) &
   !$omp shared(sigma, a, dedt, vsig) &
   !$omp private(j, k, dx, dv, gw, gb, tg, asd, dsum, bi, rij, sgs, r2, rinv, hij, hinv, hd) &
-  !$omp private(vdotx, muabs, pij, ai, dei, mumax, mj, fij, pi_, rhoi, vj)
+  !$omp private(vdotx, muabs, pij, ai, dei, mumax, mj, fij, pi_, rhoi, vj, ri, si, sj)
   do i = 1, n
    pi_ = cache%hot(c_p,i)
    rhoi = cache%hot(c_rho,i)
@@ -74,6 +74,8 @@ contains
    asd = 0.0_dp
    dsum = 0.0_dp
    bi = bmat(:,:,i)
+   if (art) ri = cache%rart(:,i)
+   if (strength) si = cache%s(:,i)
    dei = 0.0_dp
    mumax = 0.0_dp
    do k = nstart(i), nstart(i+1) - 1
@@ -91,29 +93,28 @@ contains
                         cache%hot(c_fbal,i), cache%hot(c_fbal,j), rhoi, cache%hot(c_rho,j), &
                         pij, muabs)
     mumax = max(mumax, muabs)
-    if (art) then
-     fij = pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
-     rij = (mj*fij)*(cache%rart(:,i) + cache%rart(:,j))
-     ai = ai + voigt_dot(rij, gw)
-     tg = voigt_dot((mj*fij)*cache%rart(:,i), gw)
-     dei = dei - (dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
-    endif
+    if (art) call art_pair_terms(mj*pair_factor(cache%spacing(i), cache%spacing(j), &
+                                                r2*rinv*hinv, hinv, nexp), &
+                                 ri, cache%rart(:,j), gw, dv, ai, dei)
     vj = cache%hot(c_vol,j)
     gb = bi(:,1)*gw(1) + bi(:,2)*gw(2) + bi(:,3)*gw(3)
     asd = asd - (vj*(cache%hot(c_p,j) - pi_))*gb
     dsum = dsum + vj*gw
-    if (strength) asd = asd + vj*voigt_dot(cache%s(:,j) - cache%s(:,i), gb)
+    if (strength) then
+     sj = cache%s(:,j)
+     asd = asd + vj*voigt_dot(sj - si, gb)
+    endif
     ai = ai - mj*pij*gw
     dei = dei + mj*0.5_dp*pij*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
    enddo
    dei = dei - pi_*divv(i)/rhoi
-   if (strength) dei = dei + voigt_contract(cache%s(:,i), gradv(:,:,i))/rhoi
+   if (strength) dei = dei + voigt_contract(si, gradv(:,:,i))/rhoi
    ! Free surface: the missing part of the kernel as zero-stress ghosts, sigma_i . B_i D_i.
    gb = bi(:,1)*dsum(1) + bi(:,2)*dsum(2) + bi(:,3)*dsum(3)
    fij = surface_weight(cache%hot(c_h,i)*sqrt(gb(1)*gb(1) + gb(2)*gb(2) + gb(3)*gb(3)))
    if (fij > 0.0_dp) then
     sgs = 0.0_dp
-    if (strength) sgs = cache%s(:,i)
+    if (strength) sgs = si
     sgs(1:3) = sgs(1:3) - pi_
     asd = asd + fij*voigt_dot(sgs, gb)
    endif

@@ -92,8 +92,9 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, ps%h, ps%m, ps%rho, &
-                         ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, gl, cache)
+  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, &
+                         any_mls .or. ctl%method == method_stress_difference, ps%x, ps%v, ps%h, &
+                         ps%m, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, gl, cache)
   if (any_mls) then
    ! the ghosts' coefficients and methods are their sources', seen through the boundary
    allocate(coefe(0:3,mb,ps%n+gl%n), flage(ps%n+gl%n))

@@ -124,3 +124,23 @@ def test_every_strength_slot_reaches_the_core(model):
         rng_s = np.random.default_rng(4)
         changed = evaluate({**base, key: base[key] * 3.0 + 0.5})
         assert not np.array_equal(changed, reference), f"{model.name}: slot {key} has no effect"
+
+
+def test_ragged_fields_reach_the_generated_binding():
+    """A package with a ragged field (offsets + values) and an optional fixed field gets
+    pointers in the state type, arguments with hidden sizes in the stepping routines and a
+    place in the argument order Python uses."""
+    from sphinxpy.physics.registry import Field, Package, Ragged
+    extra = Package("test_flaws", "a ragged field for the test", optional=True,
+                    fields=(Ragged("flaws", dimension="pressure", description="thresholds"),
+                            Field("damage", description="damage")))
+    files = codegen.generate(PACKAGES + (extra,))
+    state, api = files["fortran/generated/sph_state.f90"], files["fortran/generated/api_step.f90"]
+    assert "integer(i8), pointer, contiguous :: flaws_start(:)" in state
+    assert "real(dp), pointer, contiguous :: flaws(:)" in state
+    assert "integer(kind=8), intent(inout), target :: flaws_start(n_test_flaws+1)" in api
+    assert "double precision, intent(inout), target :: flaws(nv_flaws)" in api
+    assert "!f2py integer, intent(hide), depend(flaws_start) :: n_test_flaws = len(flaws_start) - 1" in api
+    assert "double precision, intent(inout), target :: damage(n_test_flaws)" in api
+    names = [getattr(f, "name") for _, f in codegen.api_fields(layout().__class__(PACKAGES + (extra,)))]
+    assert names[-2:] == ["flaws", "damage"]
