@@ -138,13 +138,15 @@ def cmd_run(args) -> int:
 
 def cmd_restart(args) -> int:
     from sphinxpy.deck import parse_deck_text
-    from sphinxpy.io.restart import RestartError, read_restart, restore
+    from sphinxpy.io.restart import RestartError, read_restart_or_earlier, restore
     from sphinxpy.run import Simulation
-    src = Path(args.file)
     try:
-        data = read_restart(src)
+        data, note = read_restart_or_earlier(args.file)
     except RestartError as exc:
         raise UsageError(str(exc)) from None
+    if note:
+        print(f"sphinxpy: warning: {note}", file=sys.stderr)
+    src = data.path
     overrides = list(args.set) + ([f"time.stop={args.stop!r} us"] if args.stop is not None else [])
     deck = parse_deck_text(data.deck_text, filename=data.deck_path or str(src),
                            overrides=overrides)
@@ -220,7 +222,7 @@ def build_parser() -> argparse.ArgumentParser:
     deck_command("check", "parse and validate a deck; print what the run will be", cmd_check)
 
     rs = sub.add_parser("restart", help="continue a run from a restart checkpoint")
-    rs.add_argument("file", help="a restart_*.h5 checkpoint")
+    rs.add_argument("file", help="a restart_*.h5 checkpoint, or a run folder (its newest one)")
     rs.add_argument("--stop", type=float, help="new stop time [us]")
     rs.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                     help="change a deck value that does not alter the particles, "

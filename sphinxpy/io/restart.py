@@ -34,16 +34,20 @@ import numpy as np
 from sphinxpy import __version__
 from sphinxpy.deck.schema import SECTIONS
 from sphinxpy.errors import RestartError
+from sphinxpy.io import integrity
 from sphinxpy.physics import layout
 from sphinxpy.physics.registry import Ragged
 from sphinxpy.state import ParticleState
 from sphinxpy.units import INTERNAL_UNITS
 
-__all__ = ["FORMAT_NAME", "FORMAT_VERSION", "RestartError", "RestartData", "write_restart",
-           "read_restart", "restore", "restart_name", "latest_restart", "FROZEN_SECTIONS"]
+__all__ = ["FORMAT_NAME", "FORMAT_VERSION", "RestartError", "RestartDamaged", "RestartData",
+           "write_restart", "read_restart", "read_restart_or_earlier", "restore", "restart_name",
+           "latest_restart", "FROZEN_SECTIONS"]
 
 FORMAT_NAME = "sphinxpy-restart"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
+#: The first format version whose files carry checksums (:mod:`sphinxpy.io.integrity`).
+SEALED_VERSION = 3
 UNITS = "cm-g-us"
 
 #: Deck sections that define the particle set; they may not change on restart.
@@ -53,6 +57,11 @@ CHANGEABLE = ", ".join(name for name, s in SECTIONS.items() if not s.frozen)
 
 _NAME = re.compile(r"restart_(\d{8,})\.h5")
 _ROOT_ATTRS = ("format_version", "time", "step", "dt", "ndim", "n_particles")
+
+
+class RestartDamaged(RestartError):
+    """A restart file that is damaged (truncated, cut short, failing a checksum or a range
+    check): an earlier checkpoint may serve instead."""
 
 
 @dataclass
@@ -112,6 +121,58 @@ def latest_restart(directory) -> Path | None:
         if _is_complete(p):
             return p
     return None
+
+
+def _earlier_candidates(path: Path) -> list[Path]:
+    """The files that may stand in for a damaged ``path``: its ``.prev``, then the other
+    checkpoints of its folder from the newest down (those of earlier steps only, when the
+    name carries a step)."""
+    m = _NAME.fullmatch(path.name)
+    limit = int(m.group(1)) if m else None
+    found = []
+    for p in path.parent.iterdir() if path.parent.is_dir() else ():
+        k = _NAME.fullmatch(p.name)
+        if k and p != path and p.is_file() and (limit is None or int(k.group(1)) < limit):
+            found.append((int(k.group(1)), p))
+    prev = path.with_name(path.name + ".prev")
+    return ([prev] if prev.is_file() else []) + [p for _, p in sorted(found, reverse=True)]
+
+
+def read_restart_or_earlier(path) -> tuple[RestartData, str | None]:
+    """Read ``path`` (a restart file, or a run folder: its newest checkpoint); when that file
+    is damaged, the newest intact one of ``<name>.prev`` and the folder's earlier checkpoints.
+
+    Returns
+    -------
+    data : RestartData
+        The file read.
+    note : str or None
+        Why another file than the one asked for was read (None if it was not).
+
+    Raises
+    ------
+    RestartError
+        If the file is missing or of a newer format, or if it and every earlier
+        checkpoint are damaged (the message is that of the file asked for).
+    """
+    path = Path(path)
+    if path.is_dir():
+        found = sorted(((int(m.group(1)), p) for p in path.iterdir()
+                        if (m := _NAME.fullmatch(p.name)) and p.is_file()), reverse=True)
+        if not found:
+            raise RestartError(f"folder '{path}' holds no restart file (restart_<step>.h5)")
+        path = found[0][1]
+    try:
+        return read_restart(path), None
+    except RestartDamaged as damage:
+        for candidate in _earlier_candidates(path):
+            try:
+                data = read_restart(candidate)
+            except RestartDamaged:
+                continue
+            return data, (f"{damage}; continuing from '{candidate}' instead (t = "
+                          f"{data.time:.6g} us, step {data.step})")
+        raise RestartDamaged(f"{damage}; no intact earlier checkpoint found beside it") from None
 
 
 # ---------------------------------------------------------------- writing
@@ -257,6 +318,7 @@ def write_restart(path, sim, compression: str | None = None) -> Path:
             _write_materials(f, sim)
             _write_diagnostics(f, sim)
             _write_rng(f, sim)
+            integrity.seal(f)
             f.flush()
             f.attrs["complete"] = True     # last: everything else is on disk
             f.flush()
@@ -312,18 +374,18 @@ def read_restart(path) -> RestartData:
         f = h5py.File(path, "r")
     except OSError as exc:
         if "truncated" in str(exc).lower():
-            raise RestartError(f"{name} is truncated ({exc}); use '{path.name}.prev' or "
-                               "an earlier restart file") from None
-        raise RestartError(f"{name} is not an HDF5 file ({exc}); give a "
-                           "restart_<step>.h5 file written by sphinxpy") from None
+            raise RestartDamaged(f"{name} is truncated ({exc}); use '{path.name}.prev' or "
+                                 "an earlier restart file") from None
+        raise RestartDamaged(f"{name} is not an HDF5 file ({exc}); give a "
+                             "restart_<step>.h5 file written by sphinxpy") from None
     try:
         with f:
             return _read_open(f, path, name)
     except RestartError:
         raise
-    except (OSError, KeyError, ValueError, TypeError) as exc:
-        raise RestartError(f"{name} is damaged ({type(exc).__name__}: {exc}); "
-                           f"use '{path.name}.prev' or an earlier restart file") from None
+    except Exception as exc:       # whatever a damaged file makes h5py or numpy raise
+        raise RestartDamaged(f"{name} is damaged ({type(exc).__name__}: {exc}); "
+                             f"use '{path.name}.prev' or an earlier restart file") from None
 
 
 def _packages(f, version: int, name: str) -> frozenset:
@@ -335,8 +397,8 @@ def _packages(f, version: int, name: str) -> frozenset:
         packages = frozenset(json.loads(_text(f.attrs["packages"])))
         layout(packages)
     except (KeyError, TypeError, ValueError):
-        raise RestartError(f"{name} has no valid 'packages' attribute; the file is "
-                           "damaged") from None
+        raise RestartDamaged(f"{name} has no valid 'packages' attribute; the file is "
+                             "damaged") from None
     return packages
 
 
@@ -357,15 +419,15 @@ def _check_arrays(arrays: dict, packages: frozenset, n: int, f, name: str) -> No
                                f"that wrote it ({_text(f.attrs.get('code_version'))})")
     for key, (shape, dtype, description) in kept.items():
         if key not in arrays:
-            raise RestartError(f"{name} lacks particle array '/particles/{key}' "
-                               f"({description}); the file is damaged")
+            raise RestartDamaged(f"{name} lacks particle array '/particles/{key}' "
+                                 f"({description}); the file is damaged")
         a = arrays[key]
         if shape is not None and a.shape != shape:
-            raise RestartError(f"{name}: particle array '{key}' has shape {a.shape}, "
-                               f"expected {shape} for n_particles = {n}; the file is damaged")
+            raise RestartDamaged(f"{name}: particle array '{key}' has shape {a.shape}, "
+                                 f"expected {shape} for n_particles = {n}; the file is damaged")
         if a.dtype != dtype:
-            raise RestartError(f"{name}: particle array '{key}' has type {a.dtype}, "
-                               f"expected {dtype}; the file is damaged")
+            raise RestartDamaged(f"{name}: particle array '{key}' has type {a.dtype}, "
+                                 f"expected {dtype}; the file is damaged")
 
 
 def _read_materials(g, version: int, name: str) -> dict:
@@ -373,12 +435,12 @@ def _read_materials(g, version: int, name: str) -> dict:
     families = () if version == 1 else tuple(k for k in g if k != "names")
     for key in ("names",) + families:
         if key not in g:
-            raise RestartError(f"{name} lacks '/materials/{key}'; the file is damaged")
+            raise RestartDamaged(f"{name} lacks '/materials/{key}'; the file is damaged")
     out = {"names": [str(s) for s in g["names"].asstr()[()]]}
     if version == 1:
         for key in ("eos_names", "eos_id", "par"):
             if key not in g:
-                raise RestartError(f"{name} lacks '/materials/{key}'; the file is damaged")
+                raise RestartDamaged(f"{name} lacks '/materials/{key}'; the file is damaged")
         out["eos"] = {"models": [str(s) for s in g["eos_names"].asstr()[()]],
                       "id": g["eos_id"][()], "par": g["par"][()]}
         return out
@@ -393,32 +455,32 @@ def _read_open(f, path: Path, name: str) -> RestartData:
     fmt = _text(f.attrs.get("format"))
     if fmt != FORMAT_NAME:
         what = "no 'format' attribute" if fmt is None else f"format '{fmt}'"
-        raise RestartError(f"{name} is not a sphinxpy restart file ({what}); "
-                           "give a restart_<step>.h5 file written by sphinxpy")
+        raise RestartDamaged(f"{name} is not a sphinxpy restart file ({what}); "
+                             "give a restart_<step>.h5 file written by sphinxpy")
     version = f.attrs.get("format_version")
     try:
         version = int(version)
     except (TypeError, ValueError):
-        raise RestartError(f"{name} has no valid format_version attribute; "
-                           "it was not written by sphinxpy") from None
+        raise RestartDamaged(f"{name} has no valid format_version attribute; "
+                             "it was not written by sphinxpy") from None
     if version > FORMAT_VERSION:
         code = _text(f.attrs.get("code_version")) or "?"
         raise RestartError(f"{name} has format version {version}, newer than the version "
                            f"{FORMAT_VERSION} this sphinxpy {__version__} reads; "
                            f"use sphinxpy {code} or newer")
     if version < 1:
-        raise RestartError(f"{name} has an invalid format version {version}")
+        raise RestartDamaged(f"{name} has an invalid format version {version}")
     if not bool(f.attrs.get("complete", False)):
-        raise RestartError(f"{name} is incomplete: the run stopped while writing it; "
-                           f"use '{path.name}.prev' or an earlier restart file")
+        raise RestartDamaged(f"{name} is incomplete: the run stopped while writing it; "
+                             f"use '{path.name}.prev' or an earlier restart file")
     missing = [a for a in _ROOT_ATTRS if a not in f.attrs]
     if missing:
-        raise RestartError(f"{name} lacks root attribute(s) {', '.join(missing)}; "
-                           "the file is damaged")
+        raise RestartDamaged(f"{name} lacks root attribute(s) {', '.join(missing)}; "
+                             "the file is damaged")
     for obj in ("deck", "particles", "materials", "diagnostics/reference"):
         if obj not in f:
-            raise RestartError(f"{name} lacks '/{obj}'; the file is damaged, "
-                               f"use '{path.name}.prev' or an earlier restart file")
+            raise RestartDamaged(f"{name} lacks '/{obj}'; the file is damaged, "
+                                 f"use '{path.name}.prev' or an earlier restart file")
 
     n = int(f.attrs["n_particles"])
     packages = _packages(f, version, name)
@@ -439,10 +501,10 @@ def _read_open(f, path: Path, name: str) -> RestartData:
         elif kind == "bytes":
             rng_state = raw.tobytes() if isinstance(raw, np.void) else bytes(raw)
         else:
-            raise RestartError(f"{name}: unknown random-generator state kind '{kind}'")
+            raise RestartDamaged(f"{name}: unknown random-generator state kind '{kind}'")
 
     deck = f["deck"]
-    return RestartData(
+    data = RestartData(
         deck_text=deck.asstr()[()], deck_path=_text(deck.attrs.get("path")) or "",
         time=float(f.attrs["time"]), step=int(f.attrs["step"]), dt=float(f.attrs["dt"]),
         ndim=int(f.attrs["ndim"]), arrays=arrays, materials=materials,
@@ -451,6 +513,12 @@ def _read_open(f, path: Path, name: str) -> RestartData:
         path=path, packages=packages,
         limiter=_text(f.attrs.get("limiter")) or "none",
         created=_text(f.attrs.get("created")) or "")
+    integrity.check_values(data, name, RestartDamaged)
+    if version >= SEALED_VERSION:
+        read = {f"particles/{key}": a for key, a in arrays.items()}
+        read["deck"] = data.deck_text
+        integrity.verify(f, name, read, RestartDamaged)
+    return data
 
 
 # ---------------------------------------------------------------- restoring
