@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -27,7 +26,7 @@ sys.path[:0] = [str(HERE.parent / "tests" / d) for d in ("", "physics", "validat
 
 import numpy as np  # noqa: E402
 
-from sphinxpy import vtkout  # noqa: E402
+from sphinxpy.io import plotting  # noqa: E402
 from sphinxpy.deck import parse_deck_text  # noqa: E402
 from sphinxpy.run import Simulation  # noqa: E402
 from test_swegle import KICK, PERIOD  # noqa: E402
@@ -47,13 +46,11 @@ VARIANTS = {   # file stem: (title, deck text to append, h/dx)
 
 
 def picture(png: Path, x, field: str, values, title: str, time: float):
-    """Render one 1D field against x [cm] to png through a temporary VTK snapshot."""
+    """Render one 1D field against x [cm] at time [us] to png."""
     pos = np.zeros((len(x), 3))
-    pos[:, 0] = x * 1e-2
-    with tempfile.TemporaryDirectory() as tmp:
-        vtp = Path(tmp) / "snapshot.vtp"
-        vtkout.write_vtp(vtp, pos, {field: values}, time * 1e-6, 1)
-        vtkout.render_png(vtp, png, field=field, title=title)
+    pos[:, 0] = x
+    snap = plotting.Snapshot(pos, {field: values}, time, 1, {"position": "cm"})
+    plotting.render(snap, png, plotting.PlotOptions(field=field, title=title))
 
 
 def run(deck: str, extra: str, h_over_dx: float, kick: bool, stop: float):

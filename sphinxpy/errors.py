@@ -6,13 +6,15 @@ what is wrong and what to do, and the command line prints it without a traceback
 * :class:`SetupError`: a deck that parses but describes a set-up that cannot be built
   (a body that holds no particle, a pressure the EOS cannot reach);
 * :class:`RestartError`: a restart file that cannot be written, read or restored;
+* :class:`OutputError`: an output folder or file that cannot be made or written (a folder
+  that is a file or is read-only, a path too long, a full disk);
 * :class:`CoreError`: the compiled core was asked for something it does not know;
 * :class:`RunFailure`: a run stopped on a bad state (the message is the diagnostic);
 * :class:`RunInterrupted`: a run stopped on request after writing a checkpoint.
 """
 
-__all__ = ["printable", "SphinxError", "DeckError", "SetupError", "RestartError", "CoreError", "RunFailure",
-           "RunInterrupted"]
+__all__ = ["printable", "SphinxError", "DeckError", "SetupError", "RestartError", "OutputError",
+           "CoreError", "RunFailure", "RunInterrupted"]
 
 
 def printable(text):
@@ -61,6 +63,10 @@ class SetupError(SphinxError):
 
 class RestartError(SphinxError):
     """A restart file that cannot be written, read or restored; one-line message."""
+
+
+class OutputError(SphinxError):
+    """An output folder or file that cannot be made or written; one-line message."""
 
 
 class CoreError(SphinxError):

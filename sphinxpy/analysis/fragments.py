@@ -242,9 +242,9 @@ def _particles(path, arrays, time, ndim, material_names) -> Particles:
 def _read_vtp(path: Path) -> Particles:
     """:class:`Particles` of a ``.vtp`` snapshot; material names from a restart beside it."""
     import pyvista
-    from sphinxpy.io.vtkout import _quiet_vtk
+    from sphinxpy.io.vtkout import quiet_vtk
 
-    _quiet_vtk()
+    quiet_vtk()
     with warnings.catch_warnings():           # pyvista warns on top of VTK's error
         warnings.simplefilter("ignore")
         mesh = pyvista.read(path)

@@ -1,8 +1,10 @@
-"""The ``sphinxpy`` command line: run, restart, check, info, plot, write-deck, fragments.
+"""The ``sphinxpy`` command line: run, restart, check, info, plot, materials, write-deck,
+fragments.
 
 User mistakes (a bad deck, a missing file, an output folder that would be
-overwritten, an unusable restart file) print one clear message and exit with
-status 2; a run that fails (bad state, time-step collapse) prints its
+overwritten, an unusable restart file) and output folders or files that cannot
+be written (a full disk keeps the last good checkpoint) print one clear message
+and exit with status 2; a run that fails (bad state, time-step collapse) prints its
 diagnostic and exits with status 3; a run stopped by SIGINT, SIGTERM or a STOP
 file writes a checkpoint and exits with status 4.  No traceback reaches the
 user for any of them.
@@ -13,7 +15,6 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import shutil
 import sys
 from pathlib import Path
 
@@ -39,14 +40,13 @@ def _load_deck(path: str, overrides=()):
     return read_deck(path, overrides)
 
 
-def _output_dir(deck, args) -> Path:
-    out = Path(args.output) if args.output else Path(deck.section("output")["directory"])
-    if out.exists() and any(out.iterdir()):
-        if not args.force:
-            raise UsageError(f"output folder '{out}' already holds files of an earlier run; "
-                             "use --force to overwrite them or --output DIR for another folder")
-        shutil.rmtree(out)
-    return out
+def _output_dir(deck, args):
+    """The run folder of a new run, made and emptied (only of sphinxpy's files, with --force)."""
+    from sphinxpy.io.runfolder import RunFolder
+    folder = RunFolder(args.output if args.output else deck.section("output")["directory"])
+    for note in folder.make() + folder.clear(args.force):
+        print(f"sphinxpy: {note}", file=sys.stderr)
+    return folder
 
 
 def memory_estimate(n: int, ndim: int, packages=(), controls=None) -> int:
@@ -101,37 +101,42 @@ def cmd_check(args) -> int:
     return 0
 
 
-def _execute(sim, out: Path, args, resume: bool) -> int:
-    """Run a simulation into folder ``out``; report failures and interruptions."""
+def _execute(sim, folder, args, resume: bool) -> int:
+    """Run a simulation into its folder; report failures and interruptions."""
     from sphinxpy.io.restart import latest_restart
     from sphinxpy.run import RunFailure, RunInterrupted
+    out = folder.path
     try:
-        pvd = sim.run(out, progress=not args.quiet, resume=resume)
+        sim.run(folder, progress=not args.quiet, resume=resume)
     except RunFailure as failure:
         print(f"sphinxpy: {failure}", file=sys.stderr)
         print(f"sphinxpy: last state written to {out} (particles_failed.vtp, "
               f"restart_failed.h5, failure.txt)", file=sys.stderr)
         return EXIT_RUN_FAILED
     except RunInterrupted as stop:
+        last = latest_restart(out)
         print(f"\nsphinxpy: stopped at t = {sim.state.t:.6g} us ({stop}); checkpoint "
-              f"{latest_restart(out)}; continue with: sphinxpy restart {latest_restart(out)}",
-              file=sys.stderr)
+              f"{last}; continue with: sphinxpy restart {last}", file=sys.stderr)
         return EXIT_INTERRUPTED
-    print(f"wrote {pvd} ({len(sim.output_times())} outputs) and {out / 'history.csv'}")
+    print(sim.summary)
     return 0
 
 
 def cmd_run(args) -> int:
     from sphinxpy.run import Simulation
     deck = _load_deck(args.deck, args.set)
-    out = _output_dir(deck, args)
+    folder = _output_dir(deck, args)
     sim = Simulation(deck)
-    code = _execute(sim, out, args, resume=False)
+    code = _execute(sim, folder, args, resume=False)
     if code == 0 and args.picture:
-        from sphinxpy.io import vtkout
-        last = sorted(out.glob("particles_*.vtp"))[-1]
-        png = vtkout.render_png(last, out / "final.png", field=args.field,
-                                title=deck.section("title").label)
+        from sphinxpy.io import plotting
+        snap = plotting.snapshot_of(sim.state, sim.materials, deck.ndim)
+        try:
+            folder.record("final.png")
+            png = plotting.render(snap, folder.path / "final.png", plotting.PlotOptions(
+                field=args.field, title=deck.section("title").label))
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
         print(f"wrote {png}")
     return code
 
@@ -139,6 +144,7 @@ def cmd_run(args) -> int:
 def cmd_restart(args) -> int:
     from sphinxpy.deck import parse_deck_text
     from sphinxpy.io.restart import RestartError, read_restart_or_earlier, restore
+    from sphinxpy.io.runfolder import RunFolder
     from sphinxpy.run import Simulation
     try:
         data, note = read_restart_or_earlier(args.file)
@@ -158,22 +164,8 @@ def cmd_restart(args) -> int:
     if sim.state.t >= deck.section("time")["stop"]:
         raise UsageError(f"restart time {sim.state.t:.6g} us is at or past the stop time "
                          f"{deck.section('time')['stop']:.6g} us; give a later one with --stop")
-    out = Path(args.output) if args.output else src.parent
-    return _execute(sim, out, args, resume=True)
-
-
-def cmd_plot(args) -> int:
-    from sphinxpy.io import vtkout
-    src = Path(args.file)
-    if not src.is_file():
-        raise UsageError(f"file '{src}' not found")
-    png = Path(args.png) if args.png else src.with_suffix(".png")
-    try:
-        vtkout.render_png(src, png, field=args.field, title=args.title)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
-    print(f"wrote {png}")
-    return 0
+    folder = RunFolder(args.output if args.output else src.parent)
+    return _execute(sim, folder, args, resume=True)
 
 
 def cmd_write_deck(args) -> int:
@@ -215,7 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = deck_command("run", "run a deck to its stop time", cmd_run)
     run.add_argument("--output", "-o", help="output folder (default: the deck's output directory)")
-    run.add_argument("--force", action="store_true", help="overwrite an earlier run's output")
+    run.add_argument("--force", action="store_true",
+                     help="replace an earlier run's files (only files sphinxpy wrote)")
     run.add_argument("--quiet", "-q", action="store_true", help="no progress line")
     run.add_argument("--picture", action="store_true", help="render final.png of the last output")
     run.add_argument("--field", default="density", help="field coloured in the picture")
@@ -231,13 +224,6 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("--quiet", "-q", action="store_true", help="no progress line")
     rs.set_defaults(func=cmd_restart)
 
-    plot = sub.add_parser("plot", help="render a .vtp output to a PNG picture")
-    plot.add_argument("file", help="a particles_*.vtp file")
-    plot.add_argument("--field", default="density", help="field to colour by (default density)")
-    plot.add_argument("--png", help="picture file (default: FILE with .png)")
-    plot.add_argument("--title", help="title text")
-    plot.set_defaults(func=cmd_plot)
-
     wd = sub.add_parser("write-deck", help="print a complete commented deck with every keyword")
     wd.add_argument("file", nargs="?", help="write to this file instead of standard output")
     wd.add_argument("--ndim", type=int, choices=(1, 2, 3), default=3)
@@ -246,13 +232,21 @@ def build_parser() -> argparse.ArgumentParser:
     info = sub.add_parser("info", help="versions, compiler, flags and OpenMP threads")
     info.set_defaults(func=cmd_info)
 
-    from sphinxpy.cli.fragments import add_parser as add_fragments_parser
-    add_fragments_parser(sub)
+    from sphinxpy.cli import fragments, materials, plot
+    for module in (plot, materials, fragments):
+        module.add_parser(sub)
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings (overlapping bodies, a density off its material's) as one line each."""
+    print(f"sphinxpy: warning: {message}", file=sys.stderr if file is None else file)
+
+
 def main(argv=None) -> int:
+    import warnings
     args = build_parser().parse_args(argv)
+    shown, warnings.showwarning = warnings.showwarning, _show_warning
     try:
         return args.func(args)
     except SphinxError as exc:
@@ -264,3 +258,5 @@ def main(argv=None) -> int:
     except BrokenPipeError:            # output piped into `head` and the like
         sys.stdout = open(os.devnull, "w")
         return 0
+    finally:
+        warnings.showwarning = shown

@@ -38,7 +38,8 @@ COMMAND_LINE = "<command line>"
 #: and what they are: files written (outputs, checkpoints) or rows of tracers.csv.  With
 #: ``every`` at its limit, the default ``tracer_every = every/10`` is at its own.
 EVENT_LIMITS = {"every": (100_000, "outputs"), "restart_every": (100_000, "checkpoints"),
-                "tracer_every": (1_000_000, "tracer records")}
+                "tracer_every": (1_000_000, "tracer records"),
+                "history_every": (1_000_000, "history rows")}
 
 
 # ---------------------------------------------------------------- values
@@ -353,6 +354,8 @@ def _derive_defaults(singletons, filename):
         output["every"] = singletons["time"].values["stop"] / 10.0
     if output["tracer_every"] is None:
         output["tracer_every"] = output["every"] / 10.0
+    if output["history_every"] is None:
+        output["history_every"] = output["every"]
     if output["directory"] is None:
         output["directory"] = Path(filename).stem.strip("<>") + "_run"
     if output["restart_every"] is None:

@@ -1,14 +1,24 @@
 """History output: time series of the global diagnostics and of tracer particles.
 
-``history.csv`` holds one line per output time: mass [g], momentum
-[g cm/us], kinetic, internal, package (e.g. the gravitational potential energy that
-a package declares as ``extra_energy``) and total energy [g cm^2/us^2], the relative
-drift of the total energy since t = 0, the time step [us] and what limited it.
-``tracers.csv`` holds, every ``output tracer_every``, the position [cm],
-velocity [cm/us], density [g/cm^3], pressure [Mbar] and specific energy
-[cm^2/us^2] of each deck ``tracer``: the particle nearest to the tracer's position at
-t = 0, followed by its id (so a tracer stays with its particle whatever the order of
-the arrays), as an experiment's gauge or free-surface velocimeter would.
+``history.csv`` holds one line every ``output history_every``: time [us], step, time step
+[us] and what limited it, the particle count, the wall-clock time since the run (or this
+restart of it) began [s], mass [g], momentum [g cm/us], kinetic, internal, package (e.g.
+the gravitational potential energy that a package declares as ``extra_energy``) and total
+energy [g cm^2/us^2], the relative drift of the total energy since t = 0, then the kinetic
+and internal energy of each material [g cm^2/us^2] (``kinetic_<label>``,
+``internal_<label>``).
+
+``tracers.csv`` holds, every ``output tracer_every``, the position [cm], velocity [cm/us],
+density [g/cm^3], pressure [Mbar] and specific energy [cm^2/us^2] of each deck ``tracer``:
+the particle nearest to the tracer's position at t = 0, followed by its id (so a tracer
+stays with its particle whatever the order of the arrays), as an experiment's gauge or
+free-surface velocimeter would.  With strength it adds the total stress
+sigma = -p I + S [Mbar] (Voigt order, tension positive) and the equivalent plastic strain,
+and the temperature [K] when a material has a thermal strength model.
+
+Rows at times between two steps are interpolated linearly in time between the states
+before and after the step (:mod:`sphinxpy.run.records`), so fine records do not shorten
+the time step.
 """
 
 from __future__ import annotations
@@ -18,12 +28,14 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "TRACER_COLUMNS",
-           "history_row", "tracer_rows"]
+__all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "history_columns",
+           "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows"]
 
-HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "mass", "px", "py", "pz", "kinetic",
-                   "internal", "package", "total", "energy_drift")
-TRACER_COLUMNS = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
+HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "particles", "wall", "mass", "px", "py", "pz",
+                   "kinetic", "internal", "package", "total", "energy_drift")
+_SUMS = ("mass", "px", "py", "pz", "kinetic", "internal", "package", "total")
+_TRACER_BASE = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
+_STRESS = tuple(f"sigma_{c}" for c in ("xx", "yy", "zz", "xy", "yz", "xz"))
 
 
 def diagnostics(st, controls=None) -> dict[str, float]:
@@ -44,13 +56,33 @@ def diagnostics(st, controls=None) -> dict[str, float]:
             "package": float(package), "total": kinetic + internal + package}
 
 
-def history_row(sim) -> list:
-    """One history.csv line for the simulation's current state."""
-    d, st = diagnostics(sim.state, sim.controls), sim.state
+def history_columns(materials) -> tuple[str, ...]:
+    """The columns of history.csv for a run's materials."""
+    return HISTORY_COLUMNS + tuple(f"{kind}_{name}" for name in materials.names
+                                   for kind in ("kinetic", "internal"))
+
+
+def history_values(sim) -> dict[str, np.ndarray]:
+    """The numbers of a history row at the simulation's current state (interpolable)."""
+    st, nmat = sim.state, len(sim.materials)
+    d = diagnostics(st, sim.controls)
+    speed2 = np.einsum("ij,ij->i", st.v, st.v)
+    return {"sums": np.array([d[k] for k in _SUMS]),
+            "kinetic": np.bincount(st.mat, 0.5 * st.m * speed2, minlength=nmat),
+            "internal": np.bincount(st.mat, st.m * st.e, minlength=nmat)}
+
+
+def history_row(sim, t: float, values: dict, step: int, wall: float) -> list:
+    """One history.csv line: time t [us], the interpolated ``values`` of
+    :func:`history_values`, the step count and the wall-clock time [s]."""
+    st = sim.state
+    sums = dict(zip(_SUMS, values["sums"]))
     ref = sim.reference["total"]
-    drift = (d["total"] - ref) / abs(ref) if ref else d["total"]
-    return ([f"{st.t:.10g}", st.step, f"{st.dt:.6g}", sim.limiter]
-            + [f"{d[k]:.15g}" for k in HISTORY_COLUMNS[4:12]] + [f"{drift:.6g}"])
+    drift = (sums["total"] - ref) / abs(ref) if ref else sums["total"]
+    per_material = [f"{v:.15g}" for pair in zip(values["kinetic"], values["internal"])
+                    for v in pair]
+    return ([f"{t:.15g}", step, f"{st.dt:.6g}", sim.limiter, st.n, f"{wall:.3f}"]
+            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"] + per_material)
 
 
 def find_tracers(deck, st) -> list[tuple[str, int]]:
@@ -64,14 +96,47 @@ def find_tracers(deck, st) -> list[tuple[str, int]]:
     return found
 
 
-def tracer_rows(st, tracers) -> list[list]:
-    """tracers.csv lines of every tracer at the current state (found by id)."""
+def _thermal(materials) -> bool:
+    from sphinxpy.physics.strength import FAMILY
+    return any(FAMILY.by_name[m].thermal for m in materials.models("strength"))
+
+
+def tracer_columns(st, materials) -> tuple[str, ...]:
+    """The columns of tracers.csv for a run (stress and plastic strain with strength,
+    temperature with a thermal strength model)."""
+    if not st.has("strength"):
+        return _TRACER_BASE
+    return _TRACER_BASE + _STRESS + ("eps_p",) + (("temperature",) if _thermal(materials)
+                                                  else ())
+
+
+def tracer_values(sim, index: np.ndarray) -> dict[str, np.ndarray]:
+    """The values of the tracer particles ``index`` at the current state (interpolable)."""
+    st = sim.state
+    out = {"x": st.x[index], "v": st.v[index], "rho": st.rho[index], "p": st.p[index],
+           "e": st.e[index]}
+    if st.has("strength"):
+        sigma = st.s[index].copy()
+        sigma[:, :3] -= st.p[index, None]
+        out["sigma"], out["eps_p"] = sigma, st.eps_p[index]
+        if _thermal(sim.materials):
+            from sphinxpy.physics.strength import temperature
+            out["temperature"] = temperature(sim.materials, st.mat[index], st.e[index])
+    return out
+
+
+def tracer_rows(tracers, t: float, values: dict) -> list[list]:
+    """tracers.csv lines of every tracer at time t [us] from :func:`tracer_values`."""
     rows = []
-    for name, pid in tracers:
-        i = int(np.flatnonzero(st.id == pid)[0])
-        rows.append([f"{st.t:.10g}", name, pid] + [f"{v:.12g}" for v in st.x[i]]
-                    + [f"{v:.12g}" for v in st.v[i]]
-                    + [f"{st.rho[i]:.12g}", f"{st.p[i]:.12g}", f"{st.e[i]:.12g}"])
+    for k, (name, pid) in enumerate(tracers):
+        row = [f"{t:.15g}", name, pid] + [f"{v:.12g}" for v in values["x"][k]]
+        row += [f"{v:.12g}" for v in values["v"][k]]
+        row += [f"{values[key][k]:.12g}" for key in ("rho", "p", "e")]
+        if "sigma" in values:
+            row += [f"{v:.12g}" for v in values["sigma"][k]] + [f"{values['eps_p'][k]:.12g}"]
+        if "temperature" in values:
+            row.append(f"{values['temperature'][k]:.12g}")
+        rows.append(row)
     return rows
 
 
@@ -87,7 +152,7 @@ class CsvSeries:
         if after is not None and path.exists():
             with path.open(newline="") as old:
                 rows = list(csv.reader(old))[1:]
-            kept = [r for r in rows if r and float(r[0]) <= after * (1 + 1e-12)]
+            kept = [r for r in rows if r and float(r[0]) <= after]
         self._file = open(path, "w", newline="")
         self._csv = csv.writer(self._file)
         self._csv.writerow(columns)

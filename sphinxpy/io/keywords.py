@@ -1,7 +1,7 @@
 """The deck's output sections: when files are written (``output``) and the gauges
 (``tracer``)."""
 
-from sphinxpy.keywords import POSITIVE, Param, Section, vector_param
+from sphinxpy.keywords import POSITIVE, Param, Range, Section, vector_param
 
 __all__ = ["OUTPUT", "TRACER"]
 
@@ -14,13 +14,24 @@ OUTPUT = Section("output", "Output files.", params=(
     Param("format", "choice", "File format.", default="vtk",
           choices=("vtk",)),
     Param("tracer_every", "real", "Interval between tracer records in "
-          "tracers.csv.", dimension="time", range=POSITIVE,
-          default_doc="every/10", example="0.005"),
+          "tracers.csv (interpolated between steps: it does not shorten the time step).",
+          dimension="time", range=POSITIVE, default_doc="every/10", example="0.005"),
+    Param("history_every", "real", "Interval between the rows of history.csv "
+          "(interpolated between steps: it does not shorten the time step).",
+          dimension="time", range=POSITIVE, default_doc="every", example="0.001"),
     Param("restart_every", "real", "Interval between restart checkpoints (a "
           "checkpoint is also written at the end, on failure, on SIGINT/SIGTERM "
           "and when a file named STOP appears in the output directory).",
           dimension="time", range=POSITIVE,
           default_doc="stop/4", example="0.05"),
+    Param("picture_every", "int", "Steps between refreshes of live.png, a picture of the "
+          "particles while the run goes (and of a window when there is a display); "
+          "none without it.", range=Range(lo=1), example="200"),
+    Param("picture_field", "string", "Field coloured in live.png (a VTK output name, e.g. "
+          "density, pressure, von_mises; tensors by their von Mises value).",
+          default="density", example="pressure"),
+    Param("picture_window", "bool", "Also show the live picture in a window when a "
+          "display is available.", default=True),
 ))
 
 TRACER = Section(

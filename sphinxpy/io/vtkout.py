@@ -1,10 +1,10 @@
-"""VTK output of SPH particle data for ParaView, and quick-look pictures.
+"""VTK output of SPH particle data for ParaView.
 
 Holds :func:`write_vtp` and :func:`read_vtp` (one VTK XML PolyData ``.vtp``
-snapshot per output time, one vertex per particle, fields as point data),
+snapshot per output time, one vertex per particle, fields as point data) and
 :class:`PvdSeries` (the ``.pvd`` collection file that lists the snapshots
-with their times, so ParaView opens a run as one time series) and
-:func:`render_png` (an off-screen picture of one snapshot).
+with their times, so ParaView opens a run as one time series).  Pictures of
+snapshots are made by :mod:`sphinxpy.io.plotting`.
 
 Conventions
 -----------
@@ -14,12 +14,14 @@ Conventions
   Voigt order ``xx, yy, zz, xy, yz, xz``.  That is the order in which
   ParaView reads a 6-component array as a symmetric tensor (XX, YY, ZZ, XY,
   YZ, XZ); the components are also named so in the file.
-* The simulation time is stored as field data ``TIME`` and ``TimeValue``
-  (1-element float64 arrays, both recognised by ParaView) and the number of
-  space dimensions as field data ``NDIM``.
+* The simulation time [us] is stored as field data ``TIME`` and ``TimeValue``
+  (1-element float64 arrays, both recognised by ParaView), the number of
+  space dimensions as field data ``NDIM``, and the units of the point arrays as
+  the string array ``UNITS`` (``"density: g/cm^3"``, ...) with ``TIME_UNIT``.
 * Every file is written atomically: into a temporary file in the target
   directory, then moved over the target with :func:`os.replace`, so a run
-  killed mid-write never leaves a truncated file.
+  killed mid-write never leaves a truncated file.  A snapshot is serialised in
+  memory and written by Python, so a failed write is an ``OSError``.
 
 pyvista (and VTK) are imported inside the functions that need them, so that
 importing :mod:`sphinxpy` stays cheap.
@@ -39,10 +41,15 @@ from pathlib import Path
 
 import numpy as np
 
-from sphinxpy.tensors import von_mises
 
 TENSOR_COMPONENTS = ("XX", "YY", "ZZ", "XY", "YZ", "XZ")
 """Component names (and order) of 6-component symmetric tensor arrays."""
+
+
+def _temporary(path):
+    """The temporary name a write of ``path`` uses (same folder and suffix)."""
+    path = Path(path)
+    return path.with_name(f".{path.stem}.{uuid.uuid4().hex}.tmp{path.suffix}")
 
 
 def _atomic_write(path, write):
@@ -53,13 +60,26 @@ def _atomic_write(path, write):
     from it).  It is removed if ``write`` fails.
     """
     path = Path(path)
-    tmp = path.with_name(f".{path.stem}.{uuid.uuid4().hex}.tmp{path.suffix}")
+    tmp = _temporary(path)
     try:
         write(tmp)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
     return path
+
+
+def write_atomic(path, data: bytes):
+    """Write ``data`` to ``path`` atomically (a temporary file, flushed, then renamed).
+
+    Python does the writing, so a full disk or a vanished folder is an ``OSError``
+    (the VTK writers abort the process on a full disk).
+    """
+    def write(tmp):
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+    return _atomic_write(path, write)
 
 
 def _check_positions(positions, ndim):
@@ -95,36 +115,8 @@ def _name_tensor_components(mesh, name):
         array.SetComponentName(i, component)
 
 
-def write_vtp(path, positions, fields, time, ndim):
-    """Write one particle snapshot as a compressed binary ``.vtp`` file.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        Target file; its directory must exist.  Written atomically.
-    positions : array_like, shape (n, 3)
-        Particle positions [m]; coordinates beyond ``ndim`` must be zero.
-    fields : dict of str to array_like
-        Point data, each of shape ``(n,)`` (scalar), ``(n, 3)`` (vector),
-        ``(n, 6)`` (symmetric tensor, Voigt order xx, yy, zz, xy, yz, xz) or
-        ``(n, k)``; units are those of the arrays given (SI in sphinxpy).
-    time : float
-        Simulation time of the snapshot [s]; stored as field data ``TIME``
-        and ``TimeValue``.
-    ndim : int
-        Number of space dimensions of the run (1, 2 or 3); stored as field
-        data ``NDIM``.
-
-    Returns
-    -------
-    pathlib.Path
-        The path written.
-
-    Raises
-    ------
-    ValueError
-        On arrays of the wrong shape or non-zero unused coordinates.
-    """
+def _mesh(positions, fields, time, ndim, units=None):
+    """The pyvista PolyData of one snapshot (see :func:`write_vtp`)."""
     import pyvista
 
     positions = _check_positions(positions, ndim)
@@ -139,8 +131,67 @@ def write_vtp(path, positions, fields, time, ndim):
     mesh.field_data["TIME"] = np.array([time], dtype=np.float64)
     mesh.field_data["TimeValue"] = np.array([time], dtype=np.float64)
     mesh.field_data["NDIM"] = np.array([ndim], dtype=np.int32)
-    return _atomic_write(
-        path, lambda tmp: mesh.save(tmp, binary=True, compression="zlib"))
+    if units:
+        listed = {"position": units.get("position", "cm"), **units}
+        mesh.field_data["UNITS"] = np.array([f"{name}: {unit}" for name, unit in listed.items()
+                                             if name in checked or name == "position"])
+        mesh.field_data["TIME_UNIT"] = np.array([units.get("time", "us")])
+    return mesh
+
+
+def vtp_bytes(positions, fields, time, ndim, units=None) -> bytes:
+    """One particle snapshot as the bytes of a compressed binary ``.vtp`` file.
+
+    Parameters are those of :func:`write_vtp`.
+    """
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    writer = vtkXMLPolyDataWriter()        # the settings of pyvista's save(binary, zlib)
+    writer.SetInputData(_mesh(positions, fields, time, ndim, units))
+    writer.SetWriteToOutputString(True)
+    writer.SetDataModeToBinary()
+    writer.SetCompressorTypeToZLib()
+    writer.Write()
+    return writer.GetOutputString().encode("latin-1")
+
+
+def write_vtp(path, positions, fields, time, ndim, units=None):
+    """Write one particle snapshot as a compressed binary ``.vtp`` file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Target file; its directory must exist.  Written atomically.
+    positions : array_like, shape (n, 3)
+        Particle positions [cm]; coordinates beyond ``ndim`` must be zero.
+    fields : dict of str to array_like
+        Point data, each of shape ``(n,)`` (scalar), ``(n, 3)`` (vector),
+        ``(n, 6)`` (symmetric tensor, Voigt order xx, yy, zz, xy, yz, xz) or
+        ``(n, k)``; units are those of the arrays given (cm-g-us in sphinxpy).
+    time : float
+        Simulation time of the snapshot [us]; stored as field data ``TIME``
+        and ``TimeValue``.
+    ndim : int
+        Number of space dimensions of the run (1, 2 or 3); stored as field
+        data ``NDIM``.
+    units : dict of str to str, optional
+        Field name -> unit (and ``position``, ``time``, default cm and us); stored as
+        the field-data string arrays ``UNITS`` (``"density: g/cm^3"``, ...) and
+        ``TIME_UNIT``.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    ValueError
+        On arrays of the wrong shape or non-zero unused coordinates.
+    OSError
+        If the file cannot be written.
+    """
+    return write_atomic(path, vtp_bytes(positions, fields, time, ndim, units))
 
 
 def read_vtp(path):
@@ -154,11 +205,11 @@ def read_vtp(path):
     Returns
     -------
     positions : numpy.ndarray, shape (n, 3)
-        Particle positions [m].
+        Particle positions [cm].
     fields : dict of str to numpy.ndarray
         Point data arrays, shapes ``(n,)`` or ``(n, k)``.
     time : float
-        Simulation time [s] (field data ``TIME``).
+        Simulation time [us] (field data ``TIME``).
     """
     import pyvista
 
@@ -242,7 +293,7 @@ class PvdSeries:
 
     @property
     def entries(self):
-        """list of (float, str): ``(time [s], relative file name)``."""
+        """list of (float, str): ``(time [us], relative file name)``."""
         return list(self._entries)
 
     def __len__(self):
@@ -254,7 +305,7 @@ class PvdSeries:
         Parameters
         ----------
         time : float
-            Simulation time of the snapshot [s]; not earlier than the last
+            Simulation time of the snapshot [us]; not earlier than the last
             entry.  An entry with the same time is replaced (a restarted
             run re-writing its restart snapshot).
         vtp_path : str or pathlib.Path
@@ -286,7 +337,7 @@ class PvdSeries:
         Parameters
         ----------
         time : float
-            Restart time [s]; entries with a time ``> time`` are dropped
+            Restart time [us]; entries with a time ``> time`` are dropped
             (their ``.vtp`` files are left on disk).
 
         Returns
@@ -301,124 +352,9 @@ class PvdSeries:
         return dropped
 
 
-def _quiet_vtk():
+def quiet_vtk():
     """Silence VTK's warning window and logger (e.g. "bad X server")."""
     from vtkmodules.vtkCommonCore import vtkLogger, vtkObject
 
     vtkObject.GlobalWarningDisplayOff()
     vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
-
-
-def _plot_values(values, field):
-    """Scalar values to colour by, and their label, for one point array."""
-    if values.ndim == 1:
-        return values, field
-    if values.shape[1] == len(TENSOR_COMPONENTS):
-        return von_mises(values), f"{field} (von Mises)"
-    return np.linalg.norm(values, axis=1), f"|{field}|"
-
-
-def _caption(title, time):
-    """Title line with the snapshot time."""
-    stamp = f"t = {time:.6g}"
-    return f"{title}    {stamp}" if title else stamp
-
-
-def _point_size(n_points, window_size):
-    """Sphere size [pixels]: smaller for many particles, 3 to 12."""
-    return float(np.clip(0.5 * min(window_size) / np.sqrt(max(n_points, 1)),
-                         3.0, 12.0))
-
-
-def _line_plotter(x, values, label, caption, window_size):
-    """Plotter holding a 2D chart of ``values`` against ``x`` (1D runs)."""
-    import pyvista
-
-    order = np.argsort(x)
-    chart = pyvista.Chart2D(x_label="x", y_label=label)
-    chart.line(x[order], values[order], color="tab:blue", width=2.0)
-    chart.scatter(x[order], values[order], color="tab:blue", size=4,
-                  style="o")
-    chart.title = caption
-    chart.GetTitleProperties().SetFontSize(22)
-    for axis in (chart.x_axis, chart.y_axis):
-        axis.label_size = 20
-        axis.tick_label_size = 14
-    plotter = pyvista.Plotter(off_screen=True, window_size=list(window_size))
-    plotter.add_chart(chart)
-    return plotter
-
-
-def _points_plotter(mesh, values, label, caption, ndim, window_size):
-    """Plotter with the particles as spheres coloured by ``values``."""
-    import pyvista
-
-    plotter = pyvista.Plotter(off_screen=True, window_size=list(window_size))
-    plotter.add_points(
-        pyvista.PolyData(mesh.points), scalars=values,
-        render_points_as_spheres=True,
-        point_size=_point_size(mesh.n_points, window_size),
-        scalar_bar_args={"title": label, "vertical": True})
-    plotter.add_text(caption, position="upper_left", font_size=12)
-    plotter.show_bounds(location="outer", xtitle="x", ytitle="y",
-                        ztitle="z", grid=False)
-    if ndim == 2:
-        plotter.view_xy()
-    return plotter
-
-
-def render_png(vtp_path, png_path, field="density", title=None,
-               window_size=(1280, 720)):
-    """Render a snapshot off-screen to a PNG picture (no display needed).
-
-    3D and 2D runs are drawn as particles (spheres) coloured by the field,
-    with a scalar bar and axis bounds; 1D runs (field data ``NDIM`` = 1) as
-    a line chart of the field against x.  Vector fields are shown by their
-    magnitude, 6-component tensors by their von Mises equivalent.
-
-    Parameters
-    ----------
-    vtp_path : str or pathlib.Path
-        Snapshot written by :func:`write_vtp`.
-    png_path : str or pathlib.Path
-        Output picture; written atomically.
-    field : str, optional
-        Point data array to show.
-    title : str, optional
-        Caption shown before ``t = <time>``.
-    window_size : tuple of int, optional
-        Picture width and height [pixels].
-
-    Returns
-    -------
-    pathlib.Path
-        The PNG written.
-
-    Raises
-    ------
-    ValueError
-        If ``field`` is not a point array of the snapshot; the message lists
-        the available fields.
-    """
-    import pyvista
-
-    pyvista.OFF_SCREEN = True
-    _quiet_vtk()
-    mesh = pyvista.read(Path(vtp_path))
-    if field not in mesh.point_data.keys():
-        raise ValueError(f"field {field!r} not in {vtp_path}; available "
-                         f"fields: {', '.join(sorted(mesh.point_data.keys()))}")
-    values, label = _plot_values(np.asarray(mesh.point_data[field]), field)
-    caption = _caption(title, float(mesh.field_data["TIME"][0]))
-    ndim = (int(mesh.field_data["NDIM"][0]) if "NDIM" in mesh.field_data
-            else 3)
-    if ndim == 1:
-        plotter = _line_plotter(np.asarray(mesh.points[:, 0]), values, label,
-                                caption, window_size)
-    else:
-        plotter = _points_plotter(mesh, values, label, caption, ndim,
-                                  window_size)
-    try:
-        return _atomic_write(png_path, plotter.screenshot)
-    finally:
-        plotter.close()

@@ -97,6 +97,10 @@ class Preset:
         T = t_room + e/cv (the thermal strength models).  Handbooks give c_p;
         for solids c_p - c_v is a few per cent at room temperature, below the
         accuracy of T = t_room + e/cv itself, and c_p is used.
+    strength : str
+        The strength model the preset brings (``strength = none`` in the deck runs it as
+        a fluid): ``johnson-cook`` where the preset has Johnson & Cook's constants,
+        ``epp`` (elastic-perfectly plastic with ``shear`` and ``yield``) otherwise.
     steinberg_guinan : Sourced or None
         ``sg_g0``, ``sg_y0``, ``sg_ymax`` [Mbar], ``sg_beta``, ``sg_n``, ``sg_gp`` =
         G'_P/G0 and ``sg_yp`` = Y'_P/Y0 [1/Mbar] (equal, as SCG 1980 assume), ``sg_gt``
@@ -115,6 +119,10 @@ class Preset:
     steinberg_guinan: Sourced = None
     eos: str = "gruneisen"
 
+    @property
+    def strength(self) -> str:
+        return "johnson-cook" if self.johnson_cook is not None else "epp"
+
     def constant_sets(self):
         """Return ``(group name, Sourced)`` of every constant group the preset has."""
         groups = ("density", "gruneisen", "elastic", "thermal", "tillotson", "johnson_cook",
@@ -123,7 +131,8 @@ class Preset:
 
     def deck_values(self):
         """Return the ``material`` keyword values of the preset (internal units)."""
-        values = {"eos": self.eos, **self.density.values, **self.gruneisen.values,
+        values = {"eos": self.eos, "strength": self.strength, **self.density.values,
+                  **self.gruneisen.values,
                   **self.elastic.values, **self.thermal.values}
         for group in (self.tillotson, self.johnson_cook, self.steinberg_guinan):
             if group is not None:

@@ -263,6 +263,9 @@ class Package:
         ``(deck, materials) -> bool`` for an optional package (None: always).
     outputs : callable or None
         ``(state, materials) -> {name: array}``: derived VTK fields.
+    output_dimensions : tuple of (str, str)
+        (output name, key of :data:`sphinxpy.units.DIMENSIONS`) of each derived output:
+        the units written beside it.
     extra_energy : callable or None
         ``(state, controls) -> float``: energy outside the particles' kinetic and
         internal energy (e.g. the gravitational potential), booked in history.csv.
@@ -286,6 +289,7 @@ class Package:
     optional: bool = False
     active: Callable | None = None
     outputs: Callable | None = None
+    output_dimensions: tuple = ()
     extra_energy: Callable | None = None
     scratch_bytes: Callable | None = None
     check: Callable | None = None

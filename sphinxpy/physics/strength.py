@@ -15,7 +15,7 @@ import numpy as np
 from sphinxpy.keywords import NON_NEGATIVE, POSITIVE, Param
 from sphinxpy.errors import DeckError
 from sphinxpy.physics.registry import Family, Field, Model, Package
-from sphinxpy.tensors import von_mises
+from sphinxpy.tensors import principal_values, total_stress, von_mises
 
 _CONST_SHEAR = {"strength": ("epp", "johnson-cook", "bodner-partom")}
 _JC = {"strength": ("johnson-cook",)}
@@ -133,7 +133,12 @@ def temperature(materials, mat: np.ndarray, e: np.ndarray) -> np.ndarray:
 
 
 def _outputs(state, materials):
-    fields = {"von_mises": von_mises(state.s)}
+    """Derived VTK fields: the von Mises stress sqrt(3 J), the total stress
+    sigma = -p I + S with its principal values (largest first), the temperature of the
+    thermal models (NaN for other materials)."""
+    sigma = total_stress(state.p, state.s)
+    fields = {"von_mises": von_mises(state.s), "stress": sigma,
+              "principal_stress": principal_values(sigma)}
     if any(FAMILY.by_name[m].thermal for m in materials.models("strength")):
         fields["temperature"] = temperature(materials, state.mat, state.e)
     return fields
@@ -177,6 +182,8 @@ PACKAGE = Package(
     optional=True,
     active=lambda deck, materials: has_strength(deck),
     outputs=_outputs,
+    output_dimensions=(("von_mises", "pressure"), ("stress", "pressure"),
+                       ("principal_stress", "pressure"), ("temperature", "temperature")),
     check=_check,
     scratch_bytes=lambda ndim, controls: 8 * (9 + 6 + 2),   # velocity gradient, half kicks
 )

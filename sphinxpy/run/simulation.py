@@ -8,39 +8,56 @@ or one file write; Python never loops over particles):
    internal energy from the body's pressure by inverting the EOS.
 2. ``start()``: derivatives at t = 0 (neighbours, density, EOS, forces) and
    the first time step.
-3. for each output and checkpoint time: ``advance_to(t)`` in chunks of
-   steps (progress line, stop requests between chunks), then
-   ``write_output()`` (VTK + history line) and/or a restart checkpoint.
-4. a bad state (NaN/Inf, rho <= 0) or a collapsed time step stops the run
+3. the run folder is made and checked (:class:`~sphinxpy.io.runfolder.RunFolder`);
+   the rows due at the start are recorded.
+4. for each output and checkpoint time: ``advance_to(t)`` in calls of the core
+   (progress line and stop requests between calls; the history and tracer rows whose
+   times the steps pass are written after each call, :mod:`sphinxpy.run.records`; the
+   live picture every ``picture_every`` steps), then ``write_output()`` (VTK) and/or a
+   restart checkpoint.  A stop request is honoured after the files of the time the run
+   has reached are written, so a restart continues with nothing missing.
+5. a bad state (NaN/Inf, rho <= 0) or a collapsed time step stops the run
    with :class:`RunFailure`, after writing the last state, a checkpoint and a
    diagnostic; SIGINT/SIGTERM or a STOP file stop it with a checkpoint
-   (:class:`RunInterrupted`).
+   (:class:`RunInterrupted`); a file that cannot be written stops it with
+   :class:`OutputError`, keeping the last good checkpoint.
+6. ``summary.txt``: steps, wall time, energy error, time-step limiters, files.
 """
 
 from __future__ import annotations
 
+import sys
 import time as wallclock
 from pathlib import Path
 
 import numpy as np
 
 from sphinxpy import core
-from sphinxpy.errors import RunFailure, RunInterrupted
-from sphinxpy.io.history import (HISTORY_COLUMNS, TRACER_COLUMNS, CsvSeries, diagnostics,
-                                 find_tracers, history_row, tracer_rows)
+from sphinxpy.errors import OutputError, RestartError, RunFailure, RunInterrupted
+from sphinxpy.io.history import diagnostics, find_tracers
+from sphinxpy.io.runfolder import RunFolder
 from sphinxpy.materials import MaterialTable
 from sphinxpy.run.control import ProgressReporter, StopWatcher
-from sphinxpy.run.outputs import output_fields
+from sphinxpy.run.outputs import output_fields, output_units
+from sphinxpy.run.records import Records
 from sphinxpy.run.setup import initial_state
+from sphinxpy.run.summary import RunStats
 
 __all__ = ["Simulation", "event_times"]
 
 
 def event_times(deck, name: str) -> np.ndarray:
-    """Times [us] from 0 to the deck's stop time at the interval of ``output`` keyword ``name``."""
+    """Times [us] from 0 to the deck's stop time at the interval of ``output`` keyword ``name``.
+
+    The k-th time is k x interval rounded to 12 significant digits of the stop time, so
+    that 0.1 x 3 is 0.3 (in the files too), and the last is the stop time.
+    """
     stop = deck.section("time")["stop"]
     every = deck.section("output")[name]
-    times = np.arange(0.0, stop, every)
+    decimals = 12 - int(np.ceil(np.log10(stop)))
+    times = np.arange(int(np.ceil(stop / every)) + 1) * every
+    if decimals <= 300:                  # 10^decimals a float
+        times = np.round(times, decimals)
     return np.append(times[times < stop * (1 - 1e-12)], stop)
 
 
@@ -61,7 +78,10 @@ class Simulation:
         self.tracers = find_tracers(deck, self.state)
         self.limiter = "none"
         self.reference = None
+        self.stats = RunStats()
         self._chunk = 10          # steps per core call; adapted to ~0.5 s of wall time
+        #: Shows a note to the user (a STOP file removed, an earlier checkpoint used).
+        self.notify = lambda text: print(f"sphinxpy: {text}", file=sys.stderr)
 
     def start(self) -> None:
         """Derivatives and first time step of the initial state."""
@@ -71,12 +91,15 @@ class Simulation:
             self.state.dt = min(self.state.dt, dt0)
         self.reference = diagnostics(self.state, self.controls)
 
-    def advance_to(self, t_end: float, report=None, should_stop=None) -> None:
-        """Advance to ``t_end`` [us] in chunks of steps of about half a second each.
+    def advance_to(self, t_end: float, report=None, should_stop=None, records=None,
+                   live=None) -> None:
+        """Advance to ``t_end`` [us] in calls of the core of about half a second each.
 
-        Between chunks ``report(self)`` shows progress and ``should_stop()``
-        may return a reason to stop early (:class:`RunInterrupted`).  Raises
-        :class:`RunFailure` on a bad state or a collapsed time step.
+        After each call ``records`` (:class:`~sphinxpy.run.records.Records`) writes the rows
+        whose times the steps passed, ``live`` refreshes the run-time picture when its step
+        has come and ``report(self)`` shows progress; then, unless ``t_end`` is reached,
+        ``should_stop()`` may return a reason to stop early (:class:`RunInterrupted`).
+        Raises :class:`RunFailure` on a bad state or a collapsed time step.
         """
         max_steps = self.deck.section("time")["max_steps"]
         st = self.state
@@ -85,17 +108,27 @@ class Simulation:
             if budget <= 0:
                 raise RunFailure(f"stopped at the step limit max_steps = {max_steps} "
                                  f"(t = {st.t:.6g} us); raise it in the deck's time section")
+            if records is not None:
+                budget = min(budget, records.budget(st, t_end) or budget)
+            if live is not None:
+                budget = min(budget, live.steps_to_next(st.step))
+            before = records.capture(self) if records is not None else None
             wall = wallclock.perf_counter()
             res = core.advance(st, self.controls, self.materials, t_end, budget)
             wall = wallclock.perf_counter() - wall
-            if res.nsteps == budget:       # aim at ~0.5 s between returns to Python
+            if res.nsteps == budget == self._chunk:    # aim at ~0.5 s between returns
                 self._chunk = int(min(max(budget * 0.5 / max(wall, 1e-6), 1), 10000))
             self.limiter = res.limiter
+            self.stats.add(res, wall)
             if res.status in ("bad state", "time step collapse"):
                 raise RunFailure(self.failure_report(res))
+            if records is not None:
+                records.record(before, self)
+            if live is not None and live.due(st.step):
+                live.update(self)
             if report is not None:
                 report(self)
-            reason = should_stop() if should_stop is not None else None
+            reason = should_stop() if should_stop is not None and st.t < t_end else None
             if reason:
                 raise RunInterrupted(reason)
 
@@ -130,66 +163,137 @@ class Simulation:
         """Output times [us] from 0 to the stop time."""
         return self.event_times("every")
 
-    def run(self, directory: Path, progress: bool = True, resume: bool = False) -> Path:
+    def run(self, directory, progress: bool = True, resume: bool = False) -> Path:
         """Run to the stop time, writing VTK files, history and checkpoints in ``directory``.
 
         With ``resume`` the state is a restored checkpoint: outputs continue the
-        existing series and derivatives are not recomputed.  SIGINT, SIGTERM or a
-        file named ``STOP`` in ``directory`` end the run with a checkpoint
-        (:class:`RunInterrupted`); a failure writes the bad state, a checkpoint and
-        ``failure.txt`` (:class:`RunFailure`).
+        existing series (a STOP file left by the earlier stop is removed, with a note)
+        and derivatives are not recomputed.  SIGINT, SIGTERM or a file named ``STOP`` in
+        ``directory`` end the run with a checkpoint (:class:`RunInterrupted`) once the
+        files of the time reached are written; a failure writes the bad state, a
+        checkpoint and ``failure.txt`` (:class:`RunFailure`); a file that cannot be
+        written ends it with :class:`OutputError`, naming the last good checkpoint.
+
+        Parameters
+        ----------
+        directory : str, os.PathLike or RunFolder
+            The run folder (made if missing).
         """
-        from sphinxpy.io import restart, vtkout
-        directory = Path(directory)
-        directory.mkdir(parents=True, exist_ok=True)
-        series = vtkout.PvdSeries(directory, "particles")
-        if resume:
-            series.truncate_after(self.state.t)
-        else:
+        from sphinxpy.io import vtkout
+        folder = directory if isinstance(directory, RunFolder) else RunFolder(directory)
+        for note in folder.make(resume=resume):
+            self.notify(note)
+        folder.record("particles.pvd")
+        with folder.writing(folder.path / "particles.pvd"):
+            series = vtkout.PvdSeries(folder.path, "particles")
+            if resume:
+                series.truncate_after(self.state.t)
+        if not resume:
             self.start()
-        after = self.state.t if resume else None
-        history = CsvSeries(directory / "history.csv", HISTORY_COLUMNS, after)
-        tracer_log = CsvSeries(directory / "tracers.csv", TRACER_COLUMNS, after) \
-            if self.tracers else None
+        self.stats = RunStats(self.state)
+        records = Records(self, folder, resume)
+        live = self._live_picture(folder)
         reporter = ProgressReporter(self.output_times()[-1], enabled=progress)
-        stopper = StopWatcher(directory / "STOP")
+        stopper = StopWatcher(folder.path / "STOP")
         outputs, checkpoints = self.output_times(), self.event_times("restart_every")
-        records = self.event_times("tracer_every") if self.tracers else np.empty(0)
-        events = np.union1d(np.union1d(outputs, checkpoints), records)
+        events = np.union1d(outputs, checkpoints)
         events = events[events > self.state.t] if resume else events
+        outcome = "completed"
         try:
             with stopper:
+                records.record_now(self)
                 for t_event in events:
-                    self.advance_to(t_event, reporter, stopper.reason)
+                    self.advance_to(t_event, reporter, stopper.reason, records, live)
                     if np.any(outputs == t_event):
-                        self.write_output(series, directory, len(series))
-                        history.write([history_row(self)])
-                    if np.any(records == t_event):
-                        tracer_log.write(tracer_rows(self.state, self.tracers))
+                        self.write_output(series, folder, len(series))
                     if np.any(checkpoints == t_event) and self.state.t > 0:
-                        restart.write_restart(restart.restart_name(directory, self.state.step),
-                                              self)
+                        self.checkpoint(folder)
+                    reason = stopper.reason()
+                    if reason and t_event < events[-1]:
+                        raise RunInterrupted(reason)
         except RunInterrupted:
-            restart.write_restart(restart.restart_name(directory, self.state.step), self)
+            outcome = "interrupted"
+            self.checkpoint(folder)
             raise
         except RunFailure as failure:
-            vtkout.write_vtp(directory / "particles_failed.vtp", self.state.x,
-                             output_fields(self.state, self.materials), self.state.t,
-                             self.deck.ndim)
-            restart.write_restart(directory / "restart_failed.h5", self)
-            (directory / "failure.txt").write_text(str(failure) + "\n")
+            outcome = "failed"
+            self._write_failure(folder, failure)
             raise
+        except OutputError as exc:
+            outcome = "stopped: a file could not be written"
+            from sphinxpy.io.restart import latest_restart
+            last = latest_restart(folder.path)
+            keep = (f"the last good checkpoint is '{last}'; free space (or fix the folder) "
+                    f"and continue with: sphinxpy restart {last}" if last is not None
+                    else "no checkpoint was written yet")
+            raise OutputError(f"{exc}; the run stopped at t = {self.state.t:.6g} us, step "
+                              f"{self.state.step}; {keep}") from None
         finally:
-            history.close()
-            if tracer_log is not None:
-                tracer_log.close()
+            records.close()
             reporter.finish()
+            self.summary = self.stats.summary(self, folder, outcome, len(series))
+            try:
+                folder.record("summary.txt")
+                (folder.path / "summary.txt").write_text(self.summary + "\n")
+            except (OSError, OutputError):
+                pass                        # the summary is also returned and printed
         return series.path
 
-    def write_output(self, series, directory: Path, index: int) -> None:
-        """One VTK file of the current state, added to the .pvd series."""
+    def _live_picture(self, folder):
+        """The run-time picture of the deck's ``picture_every``, or None."""
+        out = self.deck.section("output")
+        if out["picture_every"] is None:
+            return None
+        from sphinxpy.run.live import LivePicture
+        return LivePicture(folder, out["picture_every"], out["picture_field"],
+                           window=out["picture_window"])
+
+    def _write_failure(self, folder, failure) -> None:
+        """The bad state (VTK and checkpoint) and the diagnostic of a failed run."""
+        from sphinxpy.io import restart
+        try:
+            self._write_vtp(folder, "particles_failed.vtp")
+            self.checkpoint(folder, folder.path / "restart_failed.h5")
+            folder.record("failure.txt")
+            with folder.writing(folder.path / "failure.txt"):
+                (folder.path / "failure.txt").write_text(str(failure) + "\n")
+        except (OutputError, restart.RestartError) as exc:
+            self.notify(f"could not write the failed state: {exc}")
+
+    def checkpoint(self, folder, path=None) -> Path:
+        """Write a restart file of the current state (``restart_<step>.h5``) into the
+        run folder, unless the last one written is of this step; return it."""
+        from sphinxpy.io import restart
+        if path is None:
+            path = restart.restart_name(folder.path, self.state.step)
+            if getattr(self, "_checkpointed", None) == path:
+                return path
+        folder.record(path.name, path.name + ".prev")
+        folder.ensure_space(path.name, sum(a.nbytes for a in self.state.arrays(True).values())
+                            + len(self.deck.text) + (1 << 16))
+        try:
+            restart.write_restart(path, self)
+        except RestartError as exc:
+            raise OutputError(str(exc)) from None
+        self._checkpointed = path
+        return path
+
+    def _write_vtp(self, folder, name: str) -> Path:
+        """One VTK file of the current state in the run folder."""
         from sphinxpy.io import vtkout
-        path = directory / f"particles_{index:05d}.vtp"
-        vtkout.write_vtp(path, self.state.x, output_fields(self.state, self.materials),
-                         self.state.t, self.deck.ndim)
-        series.add(self.state.t, path)
+        path = folder.path / name
+        folder.record(name)
+        data = vtkout.vtp_bytes(self.state.x, output_fields(self.state, self.materials),
+                                self.state.t, self.deck.ndim,
+                                output_units(self.state, self.materials))
+        folder.ensure_space(name, len(data))
+        with folder.writing(path):
+            vtkout.write_atomic(path, data)
+        return path
+
+    def write_output(self, series, folder, index: int) -> None:
+        """One VTK file of the current state, added to the .pvd series."""
+        folder = folder if isinstance(folder, RunFolder) else RunFolder(folder)
+        path = self._write_vtp(folder, f"particles_{index:05d}.vtp")
+        with folder.writing(series.path):
+            series.add(self.state.t, path)

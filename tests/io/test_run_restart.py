@@ -50,6 +50,7 @@ def test_restart_continues_bitwise(tmp_path, threads):
 
 
 def test_stop_file_writes_checkpoint(tmp_path):
+    """A STOP file present at the start stops the run once the files of t = 0 are written."""
     out = tmp_path / "run"
     out.mkdir()
     (out / "STOP").write_text("")
@@ -57,7 +58,9 @@ def test_stop_file_writes_checkpoint(tmp_path):
     with pytest.raises(RunInterrupted, match="STOP"):
         sim.run(out, progress=False)
     latest = restart.latest_restart(out)
-    assert latest is not None and restart.read_restart(latest).step == sim.state.step > 0
+    assert latest is not None and restart.read_restart(latest).step == sim.state.step == 0
+    assert (out / "particles_00000.vtp").exists()
+    assert len((out / "history.csv").read_text().splitlines()) == 2
 
 
 def test_failure_writes_diagnostic_and_loadable_checkpoint(tmp_path):

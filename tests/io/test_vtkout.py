@@ -1,9 +1,7 @@
 """Tests of the VTK/ParaView output module :mod:`sphinxpy.io.vtkout`."""
 
-import os
 import subprocess
 import sys
-import textwrap
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -11,11 +9,10 @@ import numpy as np
 import pytest
 
 from sphinxpy.io import vtkout
-from sphinxpy.io.vtkout import PvdSeries, read_vtp, render_png, write_vtp
+from sphinxpy.io.vtkout import PvdSeries, read_vtp, write_vtp
 from sphinxpy.tensors import von_mises
 
 REPO = Path(__file__).resolve().parents[2]
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def particles(n=40, ndim=2, seed=0):
@@ -107,18 +104,29 @@ def test_bad_inputs_raise(tmp_path):
 
 
 def test_failed_write_keeps_old_file_and_no_temp(tmp_path, monkeypatch):
-    import pyvista
-
     positions, fields = particles()
     path = write_vtp(tmp_path / "snap.vtp", positions, fields, 1.0, 2)
     before = path.read_bytes()
+    real_open = open
 
-    def crash_mid_write(self, filename, **kwargs):
-        Path(filename).write_bytes(b"<VTKFile partial")
-        raise OSError("disk full")
+    class Partial:
+        """A file that takes part of the data, then fails like a full disk."""
 
-    monkeypatch.setattr(pyvista.PolyData, "save", crash_mid_write)
-    with pytest.raises(OSError, match="disk full"):
+        def __init__(self, name, mode):
+            self.file = real_open(name, mode)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.file.close()
+
+        def write(self, data):
+            self.file.write(data[:100])
+            raise OSError(28, "No space left on device (simulated)")
+
+    monkeypatch.setattr(vtkout, "open", Partial, raising=False)
+    with pytest.raises(OSError, match="No space left"):
         write_vtp(path, positions, fields, 2.0, 2)
     assert path.read_bytes() == before, "old snapshot was overwritten"
     assert temp_files(tmp_path) == [], f"temp files {temp_files(tmp_path)}"
@@ -199,69 +207,6 @@ def test_load_missing_or_invalid_pvd(tmp_path):
     (tmp_path / "broken.pvd").write_text("<VTKFile><Collection>")
     with pytest.raises(ValueError, match="not valid XML"):
         PvdSeries(tmp_path, "broken")
-
-
-def test_render_unknown_field_lists_available(tmp_path):
-    positions, fields = particles()
-    path = write_vtp(tmp_path / "snap.vtp", positions, fields, 0.0, 2)
-    with pytest.raises(ValueError, match="available fields: density, id"):
-        render_png(path, tmp_path / "x.png", field="pressure")
-    assert not (tmp_path / "x.png").exists(), "PNG written for a bad field"
-
-
-RENDER_SCRIPT = textwrap.dedent("""
-    import sys
-    import numpy as np
-    from sphinxpy.io.vtkout import render_png, write_vtp
-
-    directory, ndim, field = sys.argv[1], int(sys.argv[2]), sys.argv[3]
-    rng = np.random.default_rng(3)
-    n = 500
-    positions = np.zeros((n, 3))
-    positions[:, :ndim] = rng.random((n, ndim))
-    r = np.linalg.norm(positions - 0.5, axis=1)
-    fields = {"density": 1.0 + np.exp(-20.0 * r ** 2),
-              "velocity": positions - 0.5,
-              "stress": rng.standard_normal((n, 6))}
-    vtp = write_vtp(f"{directory}/snap.vtp", positions, fields, 0.25, ndim)
-    render_png(vtp, f"{directory}/snap.png", field=field,
-               title=f"{ndim}D test", window_size=(640, 400))
-""")
-
-
-def png_pixels(png_path):
-    """Pixel array ``(height, width, components)`` read by vtkPNGReader."""
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkIOImage import vtkPNGReader
-
-    reader = vtkPNGReader()
-    reader.SetFileName(str(png_path))
-    reader.Update()
-    image = reader.GetOutput()
-    width, height, _ = image.GetDimensions()
-    scalars = vtk_to_numpy(image.GetPointData().GetScalars())
-    return scalars.reshape(height, width, -1)
-
-
-@pytest.mark.parametrize("ndim, field", [(1, "density"), (2, "velocity"),
-                                         (3, "stress")])
-def test_render_png_headless(tmp_path, ndim, field):
-    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
-    env["PYTHONPATH"] = os.pathsep.join(
-        [str(REPO)] + [p for p in [env.get("PYTHONPATH")] if p])
-    proc = subprocess.run(
-        [sys.executable, "-c", RENDER_SCRIPT, str(tmp_path), str(ndim), field],
-        env=env, capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, (
-        f"render subprocess failed ({proc.returncode}):\n{proc.stderr}")
-    png = tmp_path / "snap.png"
-    signature = png.read_bytes()[:8]
-    assert signature == PNG_SIGNATURE, f"PNG signature {signature!r}"
-    pixels = png_pixels(png)
-    assert pixels.shape[:2] == (400, 640), f"image shape {pixels.shape}"
-    variance = float(np.var(pixels.astype(float)))
-    assert variance > 0.0, f"uniform image: pixel variance {variance} <= 0"
-    assert temp_files(tmp_path) == [], f"temp files {temp_files(tmp_path)}"
 
 
 def test_import_is_cheap():
