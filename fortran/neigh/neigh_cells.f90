@@ -24,6 +24,7 @@
 !! outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
+ use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes
  implicit none
  private
  public :: build_neighbours, update_neighbours
@@ -52,30 +53,49 @@ contains
 
  !> Make nl valid for (x, h): rebuild it from the reference (x0, h0) when nl is
  !! new and the reference still covers (x, h), else from (x, h), which then
- !! becomes the reference.  h0(1) <= 0 marks a reference not yet set.
- subroutine update_neighbours(nl, n, ndim, x, h, x0, h0)
+ !! becomes the reference.  h0(1) <= 0 marks a reference not yet set.  With boundary
+ !! planes the ghosts of the reference are made at the same time (bnd_ghosts) and the list
+ !! covers them as neighbours: rows 1 .. n are the particles', columns up to n + gl%n.
+ subroutine update_neighbours(nl, n, ndim, x, h, x0, h0, planes, gl)
   type(neighbour_list), intent(inout) :: nl
   integer, intent(in) :: n, ndim
   real(dp), intent(in) :: x(3,n), h(n)
   real(dp), intent(inout) :: x0(3,n), h0(n)
+  real(dp), intent(in) :: planes(3, max_planes)
+  type(ghost_list), intent(inout) :: gl
+  real(dp), allocatable :: xe(:,:), he(:)
   logical :: valid
-  integer :: i
+  integer :: i, nt
 
   valid = h0(1) > 0.0_dp
   if (valid) then
-   !$omp parallel do schedule(static) reduction(.and.:valid) if(n >= min_parallel)
+   !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
+   !$omp shared(h, h0, n, nl, x, x0)
    do i = 1, n
     valid = valid .and. norm2(x(:,i) - x0(:,i)) + (h(i) - h0(i)) <= nl%skin*h0(i)
    enddo
    !$omp end parallel do
   endif
   if (valid .and. allocated(nl%start)) return
-  if (.not. allocated(nl%start)) allocate(nl%start(n+1), nl%count(n))
   if (.not. valid) then
    x0 = x
    h0 = h
   endif
-  call build_neighbours(n, ndim, x0, h0, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+  call make_ghosts(planes, n, x0, h0, 1.0_dp + nl%skin, gl)
+  nt = n + gl%n
+  if (allocated(nl%start)) then
+   if (size(nl%start) /= nt + 1) deallocate(nl%start, nl%count)
+  endif
+  if (.not. allocated(nl%start)) allocate(nl%start(nt+1), nl%count(nt))
+  if (gl%n == 0) then
+   call build_neighbours(n, ndim, x0, h0, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+  else
+   allocate(xe(3,nt), he(nt))
+   call ghost_positions(gl, n, x0, xe)
+   he(1:n) = h0
+   he(n+1:nt) = h0(gl%src)
+   call build_neighbours(nt, ndim, xe, he, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+  endif
   nl%builds = nl%builds + 1
  end subroutine update_neighbours
 
@@ -107,7 +127,8 @@ contains
    deallocate(list)
    allocate(list(start(n+1) - 1 + (start(n+1) - 1)/4))
   endif
-  !$omp parallel do schedule(static) private(ka, kb) if(n >= min_parallel)
+  !$omp parallel do default(none) schedule(static) private(ka, kb) if(n >= min_parallel) &
+  !$omp shared(alist, astart, blist, bstart, list, n, start)
   do i = 1, n
    ka = astart(i+1) - astart(i)
    kb = bstart(i+1) - bstart(i)
@@ -137,7 +158,8 @@ contains
   !$ nslab = omp_get_max_threads()
   slab = (n + nslab - 1)/nslab
   allocate(slot(n, nslab))
-  !$omp parallel do schedule(static, 1) private(i, j, k) if(n >= min_parallel)
+  !$omp parallel do default(none) schedule(static, 1) private(i, j, k) if(n >= min_parallel) &
+  !$omp shared(alist, astart, h, n, nslab, slab, slot)
   do t = 1, nslab
    slot(:,t) = 0
    do i = (t - 1)*slab + 1, min(t*slab, n)
@@ -148,13 +170,15 @@ contains
    enddo
   enddo
   !$omp end parallel do
-  !$omp parallel do schedule(static) if(n >= min_parallel)
+  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp shared(bcount, n, slot)
   do j = 1, n
    bcount(j) = int(sum(slot(j,:)))
   enddo
   !$omp end parallel do
   call prefix_sum(n, bcount, bstart)
-  !$omp parallel do schedule(static) private(t, pos, c) if(n >= min_parallel)
+  !$omp parallel do default(none) schedule(static) private(t, pos, c) if(n >= min_parallel) &
+  !$omp shared(bstart, n, nslab, slot)
   do j = 1, n
    pos = bstart(j)
    do t = 1, nslab
@@ -165,7 +189,8 @@ contains
   enddo
   !$omp end parallel do
   allocate(blist(max(bstart(n+1) - 1, 1_i8)))
-  !$omp parallel do schedule(static, 1) private(i, j, k) if(n >= min_parallel)
+  !$omp parallel do default(none) schedule(static, 1) private(i, j, k) if(n >= min_parallel) &
+  !$omp shared(alist, astart, blist, h, n, nslab, slab, slot)
   do t = 1, nslab
    do i = (t - 1)*slab + 1, min(t*slab, n)
     do k = astart(i), astart(i+1) - 1
@@ -201,7 +226,8 @@ contains
   csize = 256
   nchunk = (n + csize - 1)/csize
   allocate(buf(nchunk))
-  !$omp parallel do schedule(dynamic) private(i, first, used, need, tmp) if(n >= min_parallel)
+  !$omp parallel do default(none) schedule(dynamic) private(i, first, used, need, tmp) if(n >= min_parallel) &
+  !$omp shared(acount, buf, csize, f, grid, h, n, x)
   do ic = 1, nchunk
    first = (ic - 1)*csize + 1
    allocate(buf(ic)%items(64*csize))
