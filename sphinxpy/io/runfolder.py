@@ -31,7 +31,7 @@ MANIFEST = ".sphinxpy-files"
 STOP = "STOP"
 _TEMPORARY = re.compile(r"\..+\.tmp(-\d+|\.[A-Za-z0-9]+)")
 #: Spare room a write leaves on the file system [bytes].
-MARGIN = 1 << 20
+MARGIN = 1 << 16
 
 
 def is_temporary(name: str) -> bool:
