@@ -11,10 +11,14 @@ what is wrong and what to do, and the command line prints it without a traceback
 * :class:`CoreError`: the compiled core was asked for something it does not know;
 * :class:`RunFailure`: a run stopped on a bad state (the message is the diagnostic);
 * :class:`RunInterrupted`: a run stopped on request after writing a checkpoint.
+
+:class:`SetupWarning` is a set-up that is built but that the user should know about (a
+body density off its material's reference density, a yield stress above the shear
+modulus, few neighbours); the command line prints it as one line.
 """
 
 __all__ = ["printable", "SphinxError", "DeckError", "SetupError", "RestartError", "OutputError",
-           "CoreError", "RunFailure", "RunInterrupted"]
+           "CoreError", "RunFailure", "RunInterrupted", "SetupWarning"]
 
 
 def printable(text):
@@ -79,3 +83,7 @@ class RunFailure(SphinxError):
 
 class RunInterrupted(SphinxError):
     """A run stopped on request (signal or STOP file) after writing a checkpoint."""
+
+
+class SetupWarning(UserWarning):
+    """A set-up that is built but that the user should know about; one-line message."""

@@ -158,6 +158,10 @@ class Section:
         preset's value before defaults are filled.
     frozen : bool
         Whether the section defines the particle set, so that a restart may not change it.
+    inherits : tuple of (str, str, str)
+        ``(keyword, label-ref keyword, source)``: a ``keyword`` not given takes the value of
+        ``source`` in the statement its label-ref keyword names (a body's ``density`` from
+        its material's ``rho0``), and then counts as given.
     """
 
     name: str
@@ -174,6 +178,7 @@ class Section:
     example_label: str = None
     presets: dict = None
     frozen: bool = False
+    inherits: tuple = ()
 
     def param(self, name):
         """Return the keyword ``name`` (or the positional) or ``None``."""

@@ -32,8 +32,8 @@ DECK = """geometry 1d
 time stop = 1
 resolution dx = 0.01
 material al  preset = al6061t6  strength = epp
-body box  material = al  lower = -0.2  upper = 0  velocity = 0.039  energy = 0  density = 2.703
-body box  material = al  lower = 0  upper = 0.4  energy = 0  density = 2.703
+body box  material = al  lower = -0.2  upper = 0  velocity = 0.039  energy = 0
+body box  material = al  lower = 0  upper = 0.4  energy = 0
 """
 OUTCOMES = ("refused", "crash", "same", "changed", "other")
 

@@ -36,6 +36,7 @@ BODY = Section(
                      "triangle or trapezoid in 2D).", choices=KINDS, required=True, example="box"),
     exactly_one=(("pressure", "energy", "temperature"),),
     increasing=(("lower", "upper"), ("inner_radius", "outer_radius")),
+    inherits=(("density", "material", "rho0"),),
     params=(
         Param("material", "label-ref", "Label of the material.",
               required=True, example="gas"),
@@ -81,10 +82,11 @@ BODY = Section(
         Param("overlap", "choice", "Where this body overlaps earlier bodies: replace "
               "(their particles there are removed), keep (this body's are), or cut (their "
               "particles there are removed and this body makes none: a hole; its "
-              "material, density and pressure or energy are required by the reader but "
+              "material and pressure or energy are required by the reader but "
               "unused).", default="replace", choices=("replace", "keep", "cut")),
-        Param("density", "real", "Initial density.", dimension="density",
-              range=POSITIVE, required=True,
+        Param("density", "real", "Initial density; default the material's rho0, required "
+              "without one (a value other than rho0 is a warning naming the pressure it "
+              "implies).", dimension="density", range=POSITIVE, required=True,
               example="1.0"),
         Param("pressure", "real", "Initial pressure (give this, energy or temperature).",
               dimension="pressure", range=NON_NEGATIVE,

@@ -16,6 +16,7 @@ import argparse
 import os
 import platform
 import sys
+import warnings
 from pathlib import Path
 
 # The core's OpenMP threads do the heavy work; numpy's BLAS threads would only
@@ -24,7 +25,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from sphinxpy import __version__  # noqa: E402
-from sphinxpy.errors import SphinxError  # noqa: E402
+from sphinxpy.errors import SetupWarning, SphinxError  # noqa: E402
 
 EXIT_USAGE, EXIT_RUN_FAILED, EXIT_INTERRUPTED = 2, 3, 4
 
@@ -77,8 +78,12 @@ def cmd_check(args) -> int:
     from sphinxpy.materials import MaterialTable
     from sphinxpy.physics import active_packages
     from sphinxpy.run import event_times
+    from sphinxpy.run.setup import density_notes
     deck = _load_deck(args.deck, args.set)
-    mats = MaterialTable.from_deck(deck)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SetupWarning)
+        mats = MaterialTable.from_deck(deck)
+    notes = [str(w.message) for w in caught] + density_notes(deck, mats)
     tm, hydro, visc = deck.section("time"), deck.section("hydro"), deck.section("viscosity")
     parts, body_lines = bodies.checked_bodies(deck)
     n = sum(bp.x.shape[0] for _, bp in parts)
@@ -98,6 +103,8 @@ def cmd_check(args) -> int:
     memory = memory_estimate(n, deck.ndim, packages, Controls.from_deck(deck))
     print(f"packages    {', '.join(sorted(packages)) or 'none beyond hydrodynamics'}")
     print(f"memory      about {memory / 2**20:.1f} MiB")
+    for note in notes:
+        print(f"warning     {note}")
     return 0
 
 
@@ -244,7 +251,6 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def main(argv=None) -> int:
-    import warnings
     args = build_parser().parse_args(argv)
     shown, warnings.showwarning = warnings.showwarning, _show_warning
     try:

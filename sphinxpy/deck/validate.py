@@ -217,6 +217,18 @@ def _apply_preset(section, values):
     return filled
 
 
+def _inherit(section, values, statements):
+    """Fill the keywords not given that the section takes from the statement a label-ref
+    names (a body's density from its material's rho0); return their names."""
+    filled = set()
+    for key, ref, source in section.inherits:
+        target = statements.get((ref, values.get(ref)))
+        if values.get(key) is None and target is not None and target[source] is not None:
+            values[key] = target[source]
+            filled.add(key)
+    return filled
+
+
 def _check_applies(section, values, sites, site, ndim, filled=frozenset()):
     """Check required and inapplicable keywords; blank inapplicable ones.
 
@@ -272,7 +284,7 @@ def _validate(raw, ctx):
                                   or f"'{section.name}' takes no keywords.")
         values[param.name] = _convert(param, pair.tokens, pair_site, ctx)
         sites[param.name] = pair_site
-    filled = _apply_preset(section, values)
+    filled = _apply_preset(section, values) | _inherit(section, values, ctx.get("statements", {}))
     for param in section.params:
         values.setdefault(param.name, _default(param, ctx["ndim"]))
     _check_applies(section, values, sites, site, ctx["ndim"], filled)
@@ -552,10 +564,12 @@ def parse_deck_text(text, filename="<deck>", base_dir=".", overrides=()):
             raise _missing_section(section, filename, ndim)
         if section.name not in present and not section.repeatable:
             raws.append(Raw(section, [], Site(filename, 0)))
-    ctx = {"system": system, "ndim": ndim, "labels": labels_of(raws)}
+    ctx = {"system": system, "ndim": ndim, "labels": labels_of(raws), "statements": {}}
     order = list(SECTIONS)
-    validated = [_validate(raw, ctx) for raw in
-                 sorted(raws, key=lambda raw: order.index(raw.section.name))]
+    validated = []
+    for raw in sorted(raws, key=lambda raw: order.index(raw.section.name)):
+        validated.append(_validate(raw, ctx))
+        ctx["statements"][raw.section.name, validated[-1].label] = validated[-1]
     singletons = {s.section: s for s in validated}
     _derive_defaults(singletons, filename)
     _check_event_counts(singletons)

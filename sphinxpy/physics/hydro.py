@@ -10,6 +10,8 @@ h / v_sig and the acceleration limit sqrt(h / |a|).
 
 from __future__ import annotations
 
+import numpy as np
+
 from sphinxpy.keywords import POSITIVE, Param, Range, Section
 from sphinxpy.physics.registry import Control, Field, Package
 
@@ -44,6 +46,31 @@ def _domain(deck):
     if dom["upper"] is not None:
         box[3:3 + deck.ndim] = dom["upper"]
     return tuple(box)
+
+
+def _check_resolution(deck):
+    """Refuse an h_over_dx at which a particle of a lattice has no neighbour (the support
+    R h of the pair loops' cubic kernel within the spacing dx); warn below 1, where its
+    sums have few terms."""
+    import warnings
+
+    from sphinxpy import kernels
+    from sphinxpy.errors import DeckError, SetupWarning
+    res = deck.section("resolution")
+    eta = res["h_over_dx"]
+    support = kernels.constants("cubic", deck.ndim).support
+    if support * eta <= 1.0:
+        raise DeckError(f"resolution: h_over_dx = {eta:g} leaves every particle without a "
+                        f"neighbour (the kernel reaches {support:g} h = {support * eta:g} dx, "
+                        "not the next particle at dx)", *res.site_of("h_over_dx"), "h_over_dx",
+                        "use h_over_dx = 1.2 to 1.5")
+    if eta < 1.0:
+        reach = np.arange(-int(support * eta) - 1, int(support * eta) + 2)
+        grid = np.meshgrid(*[reach] * deck.ndim, indexing="ij")
+        count = int(np.sum(sum(g ** 2 for g in grid) < (support * eta) ** 2)) - 1
+        warnings.warn(f"resolution: h_over_dx = {eta:g} gives {count} neighbours per particle "
+                      f"on a cubic lattice in {deck.ndim}d, too few for accurate SPH sums; "
+                      "1.2 to 1.5 is usual", SetupWarning, stacklevel=2)
 
 
 _F = Field
@@ -115,6 +142,7 @@ PACKAGE = Package(
                 "the domain [cm]", width=6, from_deck=_domain),
     ),
     votes=("courant", "acceleration"),
+    check=_check_resolution,
     scratch_bytes=lambda ndim, controls: 8 * 25,   # packed pair-loop copies and half kicks
 )
 

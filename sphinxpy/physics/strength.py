@@ -144,8 +144,18 @@ def _outputs(state, materials):
     return fields
 
 
+#: Per model, the (yield stress, shear modulus) keywords compared by :func:`_check`.
+_YIELD_AND_SHEAR = {"epp": ("yield", "shear"), "johnson-cook": ("jc_a", "shear"),
+                    "steinberg-guinan": ("sg_y0", "sg_g0")}
+
+
 def _check(deck):
-    """A strength model's constants that the material's EOS must define (rho0 of SG)."""
+    """A strength model's constants that the material's EOS must define (rho0 of SG), a
+    Johnson-Cook melt temperature above room temperature, and a warning for a yield stress
+    above the shear modulus."""
+    import warnings
+
+    from sphinxpy.errors import SetupWarning
     from sphinxpy.physics.eos import FAMILY as EOS
     for label, st in deck.materials.items():
         model = FAMILY.by_name[st["strength"]]
@@ -156,6 +166,18 @@ def _check(deck):
                             f"{', '.join(needs)}, which eos = {st['eos']} does not define",
                             st.file, st.line, "strength",
                             "use eos = gruneisen or tillotson (they give rho0)")
+        if model.name == "johnson-cook" and not st["t_melt"] > st["t_room"]:
+            raise DeckError(f"material {label}: t_melt = {st['t_melt']:g} K must exceed "
+                            f"t_room = {st['t_room']:g} K (Johnson-Cook's T* = (T - t_room)"
+                            "/(t_melt - t_room))", *st.site_of("t_melt"), "t_melt",
+                            "give the melt temperature in K (e.g. t_melt = 1356 K)")
+        yield_key, shear_key = _YIELD_AND_SHEAR.get(model.name, (None, None))
+        if yield_key and st[yield_key] > st[shear_key]:
+            warnings.warn(f"material {label}: {yield_key} = {100 * st[yield_key]:.4g} GPa "
+                          f"exceeds the shear modulus {shear_key} = {100 * st[shear_key]:.4g} "
+                          f"GPa, so it yields only at shear strains above "
+                          f"{st[yield_key] / st[shear_key]:.2g} (metals yield near 1e-3); "
+                          "check the units of both", SetupWarning, stacklevel=2)
 
 
 PACKAGE = Package(

@@ -4,15 +4,17 @@ deck needs."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from sphinxpy import bodies, probes
-from sphinxpy.errors import DeckError, SetupError
+from sphinxpy.errors import DeckError, SetupError, SetupWarning
 from sphinxpy.materials import MaterialTable
 from sphinxpy.physics import active_packages
 from sphinxpy.state import ParticleState
 
-__all__ = ["energy_for_pressure", "initial_state"]
+__all__ = ["density_notes", "energy_for_pressure", "initial_state"]
 
 
 def energy_for_pressure(mats: MaterialTable, mat, rho, p_target, e_guess=None):
@@ -48,6 +50,30 @@ def _energy_for_temperature(mats: MaterialTable, body) -> float:
     return cv * (body["temperature"] - t_room)
 
 
+def density_notes(deck, mats: MaterialTable) -> list[str]:
+    """One note per body whose density differs from its material's reference density rho0,
+    with the pressure the EOS gives there at zero internal energy [GPa] (and, for a body
+    given by its pressure, the specific energy that pressure then needs)."""
+    notes, rho0s = [], mats.constant("eos", "rho0")
+    for index, body in enumerate(deck.bodies):
+        k = mats.index(body["material"])
+        rho, rho0 = body["density"], rho0s[k]
+        if body["overlap"] == "cut" or np.isnan(rho0) or rho == rho0:
+            continue
+        mat = np.array([k], dtype=np.int32)
+        cold, _ = probes.eos(mats, mat, np.array([rho]), np.zeros(1))
+        text = (f"body {index + 1} ({body.label} at {body.file}:{body.line}): density "
+                f"{rho:.6g} g/cm^3 is {100 * (rho / rho0 - 1):+.3g}% off material "
+                f"{body['material']}'s rho0 = {rho0:.6g} g/cm^3; at zero internal energy "
+                f"that is a pressure of {100 * cold[0]:.4g} GPa")
+        if body["pressure"] is not None:
+            e = energy_for_pressure(mats, mat, np.array([rho]), np.array([body["pressure"]]))
+            text += (f", and the body's pressure = {100 * body['pressure']:.4g} GPa needs a "
+                     f"specific energy of {e[0]:.4g} cm^2/us^2")
+        notes.append(text + "; omit density to start at rho0")
+    return notes
+
+
 def initial_state(deck, mats: MaterialTable) -> ParticleState:
     """Particles of every body, with id, mass, h, velocity and internal energy set.
 
@@ -55,6 +81,8 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
     allocated only when the deck needs the package.
     """
     ndim, eta = deck.ndim, deck.section("resolution")["h_over_dx"]
+    for note in density_notes(deck, mats):
+        warnings.warn(note, SetupWarning, stacklevel=2)
     parts = bodies.generate(deck, empty=True)
     st = ParticleState(sum(bp.x.shape[0] for _, bp in parts),
                        packages=active_packages(deck, mats))
