@@ -43,26 +43,40 @@ class StopWatcher:
 
 
 class ProgressReporter:
-    """A one-line progress display on a terminal; a plain log line every 10 s otherwise."""
+    """A one-line progress display on a terminal; a plain log line every 10 s otherwise.
 
-    def __init__(self, t_stop: float, enabled: bool = True):
+    Parameters
+    ----------
+    t_stop : float
+        The run's stop time [us].
+    enabled : bool
+        Whether to show anything.
+    t_start : float
+        Time [us] this run (or this restart of it) starts from: the rate and the ETA count
+        from there, so a restarted run does not credit itself with the steps before it.
+    step_start : int
+        Step count at ``t_start``.
+    """
+
+    def __init__(self, t_stop: float, enabled: bool = True, t_start: float = 0.0,
+                 step_start: int = 0):
         self.t_stop, self.enabled = t_stop, enabled
+        self.t_start, self.step0 = t_start, step_start
         self.tty = sys.stderr.isatty()
         self.t0 = self.last = wallclock.perf_counter()
-        self.step0 = None
 
     def __call__(self, sim) -> None:
         if not self.enabled:
             return
         now, st = wallclock.perf_counter(), sim.state
-        if self.step0 is None:
-            self.step0 = st.step
         if not self.tty and now - self.last < 10.0:
             return
         self.last = now
         rate = (st.step - self.step0) / max(now - self.t0, 1e-9)
+        span = self.t_stop - self.t_start
+        done = (st.t - self.t_start) / span if span > 0 else 1.0
+        eta = (now - self.t0) * (1 - done) / done if done > 0 else float("inf")
         frac = st.t / self.t_stop if self.t_stop > 0 else 1.0
-        eta = (now - self.t0) * (1 - frac) / frac if frac > 0 else float("inf")
         line = (f"t = {st.t:.4e} us ({100 * frac:5.1f}%)  step {st.step}  dt = {st.dt:.3e} "
                 f"({sim.limiter})  {rate:.0f} steps/s  ETA {eta:.0f} s")
         sys.stderr.write(("\r" + line) if self.tty else (line + "\n"))

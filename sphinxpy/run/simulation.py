@@ -193,7 +193,8 @@ class Simulation:
         self.stats = RunStats(self.state)
         records = Records(self, folder, resume)
         live = self._live_picture(folder)
-        reporter = ProgressReporter(self.output_times()[-1], enabled=progress)
+        reporter = ProgressReporter(self.output_times()[-1], enabled=progress,
+                                    t_start=self.state.t, step_start=self.state.step)
         stopper = StopWatcher(folder.path / "STOP")
         outputs, checkpoints = self.output_times(), self.event_times("restart_every")
         events = np.union1d(outputs, checkpoints)
