@@ -1,7 +1,7 @@
 """``sphinxpy plot``: a picture (or a movie) of a run's output, a series or a restart file.
 
     sphinxpy plot run/particles.pvd --field pressure --log --png p.png
-    sphinxpy plot run/restart_00001200.h5 --field stress --component xx --range -0.1 0.1
+    sphinxpy plot run/restart_00001200.h5 --field stress --component xx --range=-0.1,0.1
     sphinxpy plot run/particles.pvd --slice z=0 --movie run.gif
 
 pyvista is imported when the command runs, not when the parser is built.
@@ -28,6 +28,17 @@ def _slice(text: str) -> tuple[str, float]:
                      "value in cm (e.g. --slice z=0.1)")
 
 
+def _range(text: str) -> tuple[float, float]:
+    """``-1e-3,1e-3`` -> (-0.001, 0.001), MIN below MAX."""
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise UsageError(f"--range '{text}' must be MIN,MAX (e.g. --range=-1e-3,1e-3)") from None
+    if not lo < hi:
+        raise UsageError(f"--range {lo:g},{hi:g}: MIN must be below MAX")
+    return lo, hi
+
+
 def add_parser(sub) -> None:
     """Register the ``plot`` subcommand on the subparsers ``sub`` of the command line."""
     from sphinxpy.io.plotting import COMPONENTS, VIEWS
@@ -40,8 +51,9 @@ def add_parser(sub) -> None:
                    help="of a tensor: xx yy zz xy yz xz, von-mises (default), max-principal, "
                         "mid-principal, min-principal, mean; of a vector: x y z, magnitude "
                         "(default)")
-    p.add_argument("--range", nargs=2, type=float, metavar=("MIN", "MAX"),
-                   help="colour range, in the field's units")
+    p.add_argument("--range", metavar="MIN,MAX",
+                   help="colour range in the field's units (--range=-1e-3,1e-3 when MIN is "
+                        "negative)")
     p.add_argument("--log", action="store_true", help="logarithmic colour scale")
     p.add_argument("--view", choices=VIEWS, help="camera of a 3D picture (default: VTK's)")
     p.add_argument("--slice", metavar="AXIS=VALUE",
@@ -63,12 +75,11 @@ def cmd_plot(args) -> int:
     src = Path(args.file)
     if not src.is_file():
         raise UsageError(f"file '{src}' not found")
+    vmin, vmax = _range(args.range) if args.range else (None, None)
     options = plotting.PlotOptions(
         field=args.field, component=args.component, log=args.log, view=args.view,
-        slice=_slice(args.slice) if args.slice else None, title=args.title,
-        vmin=args.range[0] if args.range else None, vmax=args.range[1] if args.range else None)
-    if options.vmin is not None and not options.vmin < options.vmax:
-        raise UsageError(f"--range {options.vmin:g} {options.vmax:g}: MIN must be below MAX")
+        slice=_slice(args.slice) if args.slice else None, title=args.title, vmin=vmin,
+        vmax=vmax)
     try:
         if args.movie:
             if src.suffix != ".pvd":

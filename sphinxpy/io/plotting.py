@@ -288,7 +288,8 @@ def _points_plotter(snap, values, label, options):
     plotter.add_points(pyvista.PolyData(snap.points[mask]), scalars=values[mask],
                        render_points_as_spheres=True, clim=clim, log_scale=options.log,
                        point_size=_point_size(int(mask.sum()), options.window_size),
-                       scalar_bar_args={"title": label, "vertical": True})
+                       scalar_bar_args={"title": label, "vertical": False, "width": 0.6,
+                                        "position_x": 0.2, "position_y": 0.04})
     caption = _caption(options.title, snap.time)
     if options.slice is not None and snap.ndim == 3:
         caption += f"    slice {options.slice[0]} = {options.slice[1]:g} cm"
