@@ -1,14 +1,15 @@
 """The folder a run writes into: made and checked before the run, a manifest of the files
 sphinxpy wrote there, stale temporary files cleared, free space checked before each write.
 
-* :meth:`RunFolder.prepare` makes the folder (or checks the existing one) and proves it is
+* :meth:`RunFolder.make` makes the folder (or checks the existing one) and proves it is
   writable by creating a probe file with a name as long as the longest sphinxpy writes;
   every failure (the path is a file, permission denied, a read-only file system, a name too
   long) is an :class:`~sphinxpy.errors.OutputError` of one line.
 * The manifest ``.sphinxpy-files`` lists, one per line, every file a run wrote in the
-  folder (each name is recorded before its file is written).  ``run --force`` removes only
-  those files, the manifest, a ``STOP`` file and stale temporary files, and refuses a
-  folder that holds anything else (a deck, a thesis, the working folder of ``-o .``).
+  folder (each name is recorded before its file is written).  :meth:`RunFolder.clear`
+  (``run --force``) removes only those files, the manifest, a ``STOP`` file and stale
+  temporary files, and refuses a folder that holds anything else (a deck, a thesis, the
+  working folder of ``-o .``).
 * Temporary files of interrupted writes (``.<name>.tmp-<pid>`` of restarts,
   ``.<stem>.<hex>.tmp.<ext>`` of the other files) are removed when a run starts.
 * :meth:`RunFolder.ensure_space` refuses a write the file system has no room for before
@@ -56,9 +57,6 @@ class RunFolder:
     def __init__(self, path):
         self.path = Path(path)
         self._recorded = None
-
-    def __fspath__(self) -> str:
-        return str(self.path)
 
     # ------------------------------------------------------------ set-up
 
