@@ -356,7 +356,7 @@ def _override_target(raws, section, name, rest, site, text):
     example = (f"{name}.<label>.key=value, e.g. material.al.yield=0.003" if section.label
                else f"{name}.<n>.key=value with n counted from 1, e.g. body.2.velocity=0.1")
     if not (dot and which and key):
-        raise site.error(text, f"override '{text}' of a repeatable section must look like "
+        raise site.error(name, f"override '{text}' of a repeatable section must look like "
                          f"{example}")
     of_section = [r for r in raws if r.section is section]
     if section.label:

@@ -73,12 +73,14 @@ class SampledSeries:
     def capture(self, sim) -> Snapshot:
         return Snapshot(sim.state.t, sim.state.step, self.capture_values(sim))
 
-    def record(self, before: Snapshot, sim) -> None:
+    def record(self, before: Snapshot | None, sim) -> None:
         """Write the rows of the record times up to the current state, from the snapshot
-        ``before`` the last call and the current state."""
+        ``before`` the last call and the current state (None: the record times due are
+        the current time itself)."""
         if self.next_time() > sim.state.t:
             return
         after = self.capture(sim)
+        before = after if before is None else before
         rows = []
         while self.next_time() <= after.t:
             t = self.next_time()
@@ -146,23 +148,24 @@ class Records:
         t_rec = self.next_time()
         if t_rec >= t_end:
             return None
-        if st.t + st.dt >= t_rec:
+        if st.dt <= 0 or st.t + st.dt >= t_rec:
             return 1
-        return max(1, int(0.5 * (t_rec - st.t) / st.dt))
+        return max(1, int(min(0.5 * (t_rec - st.t) / st.dt, 2 ** 31 - 1)))
 
-    def capture(self, sim) -> list:
-        """Snapshots of the series with a pending time (before a core call)."""
-        return [s.capture(sim) if s.next_time() < np.inf else None for s in self.series]
+    def capture(self, sim, t_end: float = np.inf) -> list:
+        """Snapshots, before a core call towards ``t_end``, of the series with a record
+        time inside the call (None for the others: a record at ``t_end`` itself is taken
+        from the state the call lands on)."""
+        return [s.capture(sim) if s.next_time() < t_end else None for s in self.series]
 
     def record(self, before: list, sim) -> None:
         """Write every row due up to the current state (after a core call)."""
         for s, snap in zip(self.series, before):
-            if snap is not None:
-                s.record(snap, sim)
+            s.record(snap, sim)
 
     def record_now(self, sim) -> None:
         """Write the rows due at the current state (the start of a run)."""
-        self.record(self.capture(sim), sim)
+        self.record([None] * len(self.series), sim)
 
     def close(self) -> None:
         for s in self.series:

@@ -79,6 +79,7 @@ class Simulation:
         self.limiter = "none"
         self.reference = None
         self.stats = RunStats()
+        self._checkpointed = None       # the restart file of the last checkpoint
         self._chunk = 10          # steps per core call; adapted to ~0.5 s of wall time
         #: Shows a note to the user (a STOP file removed, an earlier checkpoint used).
         self.notify = lambda text: print(f"sphinxpy: {text}", file=sys.stderr)
@@ -112,7 +113,7 @@ class Simulation:
                 budget = min(budget, records.budget(st, t_end) or budget)
             if live is not None:
                 budget = min(budget, live.steps_to_next(st.step))
-            before = records.capture(self) if records is not None else None
+            before = records.capture(self, t_end) if records is not None else None
             wall = wallclock.perf_counter()
             res = core.advance(st, self.controls, self.materials, t_end, budget)
             wall = wallclock.perf_counter() - wall
@@ -267,7 +268,7 @@ class Simulation:
         from sphinxpy.io import restart
         if path is None:
             path = restart.restart_name(folder.path, self.state.step)
-            if getattr(self, "_checkpointed", None) == path:
+            if self._checkpointed == path:
                 return path
         folder.record(path.name, path.name + ".prev")
         folder.ensure_space(path.name, sum(a.nbytes for a in self.state.arrays(True).values())
