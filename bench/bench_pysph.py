@@ -49,7 +49,7 @@ def time_pysph(pysph: str, n: float) -> tuple[int, float, int]:
 def time_sphinxpy(side: int, steps: int) -> tuple[int, float, float, int]:
     """(particles, seconds, mean neighbours, list builds) of the cube in sphinxpy, one thread."""
     st = box_state(side, h_over_dx=1.5, energy=0.0)
-    ctl = core.Controls(ndim=3, density="continuity", smoothing="fixed", h_factor=1.5,
+    ctl = core.Controls(ndim=3, density="continuity", h_mode="fixed", h_factor=1.5,
                         alpha=0.5, beta=0.0)
     core.set_threads(1)
     core.derivatives(st, ctl, WATER)
