@@ -1,8 +1,13 @@
 !> The stepping calls of the API: leapfrog steps to a target time, and one derivative
 !! evaluation with its time step.  The state arrays are owned by the caller; this module
-!! keeps only scratch (the neighbour list and the half-step values live for one call).
+!! keeps only scratch: the half-step values live for one call, and the neighbour list (with
+!! its ghosts) is kept from one call to the next together with the reference (x0, h0) it was
+!! built from.  A call whose state has that very reference (bit for bit, with the same skin,
+!! dimension and planes) starts from the kept list, which is the list it would build: a run
+!! advanced in many short calls (a Simulation returns to Python every ~0.5 s) then pays for
+!! a list build only when a particle outruns its skin, as one long call does.
 module step_driver
- use sph_kinds, only: dp
+ use sph_kinds, only: dp, min_parallel
  use sph_codes, only: status_done, status_step_budget, status_bad_state, &
                       status_time_step_collapse, vote_courant
  use sph_state, only: particle_state, run_controls, material_table
@@ -16,6 +21,17 @@ module step_driver
  private
  public :: advance, step_derivatives_and_dt
 
+ !> The neighbour list of the last call, its ghosts and what it was built for.
+ type :: kept_list
+  type(neighbour_list) :: nl
+  type(ghost_list) :: gl
+  real(dp), allocatable :: x0(:,:), h0(:)
+  real(dp) :: skin = -1.0_dp
+  real(dp), allocatable :: planes(:)
+  integer :: ndim = 0
+ end type kept_list
+ type(kept_list), save :: kept
+
 contains
 
  !> Derivatives of the state, the next dt, what limits it, and the first bad particle
@@ -26,13 +42,46 @@ contains
   type(material_table), intent(in) :: mt
   real(dp), intent(out) :: dt
   integer, intent(out) :: limiter, bad, check
-  type(neighbour_list) :: nl
-  type(ghost_list) :: gl
-  nl%skin = ctl%skin
-  call derivatives(ps, ctl, mt, nl, gl)
+  call take_kept(ps, ctl)
+  call derivatives(ps, ctl, mt, kept%nl, kept%gl)
+  call keep(ps, ctl)
   call timestep(ps, ctl, dt, limiter)
   call first_bad(ps, ctl, bad, check)
  end subroutine step_derivatives_and_dt
+
+ !> Start from the kept list when the state's reference (x0, h0) and the controls it was
+ !! built for are the kept ones, else from none (the first update builds it).
+ subroutine take_kept(ps, ctl)
+  type(particle_state), intent(in) :: ps
+  type(run_controls), intent(in) :: ctl
+  logical :: same
+  integer :: i
+  same = allocated(kept%x0) .and. allocated(kept%nl%start) .and. kept%ndim == ctl%ndim &
+         .and. kept%skin == ctl%skin
+  if (same) same = size(kept%h0) == ps%n .and. all(shape(kept%planes) == shape(ctl%planes))
+  if (same) same = all(kept%planes == ctl%planes)
+  if (same) then
+   !$omp parallel do default(none) schedule(static) reduction(.and.:same) if(ps%n >= min_parallel) &
+   !$omp shared(kept, ps)
+   do i = 1, ps%n
+    same = same .and. all(kept%x0(:,i) == ps%x0(:,i)) .and. kept%h0(i) == ps%h0(i)
+   enddo
+   !$omp end parallel do
+  endif
+  if (.not. same .and. allocated(kept%nl%start)) deallocate(kept%nl%start, kept%nl%count)
+  kept%nl%skin = ctl%skin
+ end subroutine take_kept
+
+ !> Remember the reference the kept list was built for (the state's x0, h0 after the call).
+ subroutine keep(ps, ctl)
+  type(particle_state), intent(in) :: ps
+  type(run_controls), intent(in) :: ctl
+  kept%x0 = ps%x0
+  kept%h0 = ps%h0
+  kept%planes = ctl%planes
+  kept%skin = ctl%skin
+  kept%ndim = ctl%ndim
+ end subroutine keep
 
  !> Leapfrog steps from t towards t_end (at most max_steps), stopping on a bad state.
  subroutine advance(ps, ctl, mt, t, t_end, dt, max_steps, nsteps, status, bad, check, &
@@ -44,13 +93,11 @@ contains
   real(dp), intent(in) :: t_end
   integer, intent(in) :: max_steps
   integer, intent(out) :: nsteps, status, bad, check, limiter, builds
-  type(neighbour_list) :: nl
-  type(ghost_list) :: gl
   type(half_step) :: hs
   real(dp) :: dtu
   logical :: last
+  integer :: builds0
 
-  nl%skin = ctl%skin
   builds = 0
   nsteps = 0
   status = status_done
@@ -60,6 +107,8 @@ contains
    status = status_bad_state
    return
   endif
+  call take_kept(ps, ctl)
+  builds0 = kept%nl%builds
   do while (t < t_end)
    if (nsteps >= max_steps) then
     status = status_step_budget
@@ -68,11 +117,11 @@ contains
    last = t + dt >= t_end
    dtu = merge(t_end - t, dt, last)
    call kick_drift(ps, ctl, mt, dtu, hs)
-   call derivatives(ps, ctl, mt, nl, gl)
+   call derivatives(ps, ctl, mt, kept%nl, kept%gl)
    call kick(ps, ctl, mt, dtu, hs)
    if (ctl%smoothing_alpha > 0.0_dp) &
     call conservative_smoothing(ps%n, ctl%ndim, size(ps%s, 2), ctl%smoothing_alpha, ps%x, &
-                                ps%m, ps%rho, ps%h, ps%mat, nl%start, nl%list, gl, ps%v, &
+                                ps%m, ps%rho, ps%h, ps%mat, kept%nl%start, kept%nl%list, kept%gl, ps%v, &
                                 ps%e, ps%s)
    t = merge(t_end, t + dtu, last)
    nsteps = nsteps + 1
@@ -88,7 +137,8 @@ contains
    endif
   enddo
   call pressure_and_speed(ps, ctl, mt)
-  builds = nl%builds
+  call keep(ps, ctl)
+  builds = kept%nl%builds - builds0
  end subroutine advance
 
 end module step_driver
