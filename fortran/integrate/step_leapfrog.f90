@@ -125,21 +125,25 @@ contains
   type(material_table), intent(in) :: mt
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
-  real(dp) :: deps, dwp
+  real(dp) :: deps, dwp, trial(6)
   integer :: i, k
-  !$omp parallel do default(none) schedule(static) private(k,deps,dwp) if(ps%n >= min_parallel) &
+  ! (the trial stresses are formed in a local array: an expression of runtime-sized sections
+  ! passed as an argument would be a heap temporary per particle)
+  !$omp parallel do default(none) schedule(static) private(k,deps,dwp,trial) if(ps%n >= min_parallel) &
   !$omp shared(dt, hs, mt, ps)
   do i = 1, ps%n
    k = ps%mat(i) + 1
+   trial = ps%s(1:6,i) + 0.5_dp*dt*ps%dsdt(1:6,i)
    call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
                        ps%eps_p(i), ps%epsdot_p(i), ps%w_p(i), &
-                       ps%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i), 0.5_dp*dt, hs%s(:,i), deps, dwp)
+                       trial, 0.5_dp*dt, hs%s(:,i), deps, dwp)
    hs%eps_p(i) = ps%eps_p(i) + deps
    hs%w_p(i) = ps%w_p(i) + dwp
    ! the predicted S, with the yield of t^n (eps_p^n) and the hardness of W_p^{n+1/2}
+   trial = hs%s(1:6,i) + 0.5_dp*dt*ps%dsdt(1:6,i)
    call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
                        ps%eps_p(i), ps%epsdot_p(i), hs%w_p(i), &
-                       hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i), 0.5_dp*dt, ps%s(:,i), deps, dwp)
+                       trial, 0.5_dp*dt, ps%s(:,i), deps, dwp)
   enddo
   !$omp end parallel do
  end subroutine strength_predict
@@ -150,15 +154,16 @@ contains
   type(material_table), intent(in) :: mt
   real(dp), intent(in) :: dt
   type(half_step), intent(in) :: hs
-  real(dp) :: deps, dwp
+  real(dp) :: deps, dwp, trial(6)
   integer :: i, k
-  !$omp parallel do default(none) schedule(static) private(k,deps,dwp) if(ps%n >= min_parallel) &
+  !$omp parallel do default(none) schedule(static) private(k,deps,dwp,trial) if(ps%n >= min_parallel) &
   !$omp shared(dt, hs, mt, ps)
   do i = 1, ps%n
    k = ps%mat(i) + 1
+   trial = hs%s(1:6,i) + 0.5_dp*dt*ps%dsdt(1:6,i)
    call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
                        hs%eps_p(i), ps%epsdot_p(i), hs%w_p(i), &
-                       hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i), 0.5_dp*dt, ps%s(:,i), deps, dwp)
+                       trial, 0.5_dp*dt, ps%s(:,i), deps, dwp)
    ps%epsdot_p(i) = (hs%eps_p(i) + deps - ps%eps_p(i))/dt
    ps%eps_p(i) = hs%eps_p(i) + deps
    ps%w_p(i) = hs%w_p(i) + dwp
