@@ -11,4 +11,8 @@ module sph_kinds
  !> Loops over fewer particles run on one thread: for them the fork/join costs
  !! more than the work, and on a busy machine spinning threads make it worse.
  integer, parameter, public :: min_parallel = 2000
+ !> Particles per chunk of the pair loops' dynamic schedule: neighbour counts are uneven
+ !! (free surfaces, debris, ghosts) and the machine may be shared, so threads take chunks as
+ !! they finish; a gather loop gives the same bits whatever thread sums a particle.
+ integer, parameter, public :: pair_chunk = 64
 end module sph_kinds

@@ -41,7 +41,7 @@
 !! results are bitwise independent of the thread count.
 !! Units: those of the fields (cm/us, cm^2/us^2, Mbar); C_ij [g].
 module sph_smoothing
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm, shape_f, h_power
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns, ghost_int_columns
  implicit none
@@ -95,7 +95,7 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(gl, n, hot, [k_x], [k_v])
-  !$omp parallel do default(none) schedule(static) private(j,k,dx,hinv,hs,rs,t,di) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) private(j,k,dx,hinv,hs,rs,t,di) if(n >= min_parallel) &
   !$omp shared(dinv, g, h, hot, m, mat, n, ndim, nstart, rho, sigma, x) &
   !$omp shared(mate)
   do i = 1, n
@@ -120,7 +120,7 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(gl, n, hot, [k_x], [k_v])      ! the ghosts' 1/D are their sources'
-  !$omp parallel do default(none) schedule(static) private(j,k,cij,dvi,dei,heat,dsi,vij) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) private(j,k,cij,dvi,dei,heat,dsi,vij) if(n >= min_parallel) &
   !$omp shared(alpha, dinv, e, en, g, hot, m, n, nstart, s, sn, stress, v, vn) &
   !$omp shared(se)
   do i = 1, n

@@ -30,7 +30,7 @@
 !! The lower order's moment matrix is the leading block of the higher one's,
 !! so no second sum is needed.  The order each particle got is returned.
 module sph_mls
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
  use sph_kinematics, only: velocity_rates
  use bnd_ghosts, only: ghost_list, ghost_columns
@@ -202,7 +202,7 @@ contains
   hot(7,1:n) = h
   hot(8,1:n) = m
   call ghost_columns(gl, n, hot, [1], [4])
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum) &
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, m, mb, n, ndim, ng, nneigh, nstart) &
   !$omp shared(order, rates, rho, sigma, summation, used, v, x)
@@ -296,7 +296,7 @@ contains
   integer :: i, j
 
   sigma = kernel_norm(ndim)
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) private(j,k,dx,r2,hij,w,gw,p,c) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) private(j,k,dx,r2,hij,w,gw,p,c) &
   !$omp shared(coef, gphisum, h, mb, n, ndim, nstart, phisum, sigma, x)
   do i = 1, n
    call pair_kernel(ndim, sigma, [0.0_dp, 0.0_dp, 0.0_dp], 0.0_dp, h(i), w, gw)

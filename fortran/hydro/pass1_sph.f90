@@ -23,7 +23,7 @@
 !!    fields also at free surfaces.  Without it (nb = 1) no matrix is formed.
 !! W_ij uses the symmetrised smoothing length h_ij = (h_i + h_j)/2.
 module sph_kinematics
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
  use sph_renormalise, only: correction_matrix, apply_correction
  use bnd_ghosts, only: ghost_list, ghost_columns
@@ -77,7 +77,7 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(ghosts, n, hot, [k_x], [k_v])
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,a,nn,mj,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r,hinv,hd,q,wsum,rhoi) &
   !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, m, n, ndim, nneigh, nstart) &
   !$omp shared(own_volumes, renorm, rho, sigma, summation, v, with_grad, x)

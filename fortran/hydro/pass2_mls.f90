@@ -25,7 +25,7 @@
 !! Fused mode (no Balsara switch): L_i is formed here from the g_ij of the momentum sum, after
 !! the A_i pass of sph_mls, and SPH particles' velocity gradients with the volumes of eq. 11.
 module pass2_mls
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm, gradient_norm
  use pair_kernel, only: pair_h, pair_gradient, pair_w
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, &
@@ -69,7 +69,7 @@ contains
 
   sigma = kernel_norm(ndim)
   kappa = gradient_norm(ndim)
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, mls_flag) &
   !$omp shared(fused, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &

@@ -22,7 +22,7 @@
 !! the volumes m_j/rho_j of eq. 11, so div v, the density rate (eq. 1), |curl v|, the neighbour
 !! counts and (strength) dv/dx, and sph_kinematics is not called: one pair pass per step.
 module pass2_sph
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm
  use pair_kernel, only: pair_h, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol
@@ -57,7 +57,7 @@ contains
   integer :: i, j, c, nn
 
   sigma = kernel_norm(ndim)
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, sigma, a, dedt) &
   !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &

@@ -27,7 +27,7 @@
 !! of the gradients (measured in the tests); the viscosity keeps its symmetric, conservative
 !! form.  With the artificial stress its pair terms are added as in pass2_sph.
 module pass2_stress_difference
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm
  use pair_kernel, only: pair_h, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_cs, c_fbal, c_vol, c_p
@@ -62,7 +62,7 @@ contains
   integer :: i, j
 
   sigma = kernel_norm(ndim)
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, bmat, divv, gradv) &
   !$omp shared(sigma, a, dedt, vsig) &
   !$omp private(j, k, dx, dv, gw, gb, tg, asd, dsum, bi, rij, sgs, r2, rinv, hij, hinv, hd) &
