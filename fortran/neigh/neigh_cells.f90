@@ -38,6 +38,14 @@ module neigh_cells
   integer :: builds = 0                  !< how often it was (re)built
  end type neighbour_list
 
+ !> The own lists A_i of the particles first .. last, concatenated.
+ type :: chunk_list
+  integer :: first = 1, last = 0
+  integer, allocatable :: count(:)      !< |A_i|, i = first .. last
+  integer, allocatable :: items(:)
+ end type chunk_list
+ integer, parameter :: chunk_size = 256   !< particles per chunk of the scan
+
  !> A cell grid over the particles' bounding box, with positions in cell order.
  type :: cell_grid
   integer :: ndim = 1
@@ -100,7 +108,9 @@ contains
  end subroutine update_neighbours
 
  !> Build the symmetric neighbour list of all n particles for reach f (h_i + h_j).
- !! list is grown when it is too small, never truncated.
+ !! list is grown when it is too small, never truncated.  The own lists A_i are scanned
+ !! into per-chunk arrays, counted with their transposes B_j, and both are written straight
+ !! into list: besides list, the build holds the A lists once.
  subroutine build_neighbours(n, ndim, x, h, f, start, list, count)
   integer, intent(in) :: n, ndim
   real(dp), intent(in) :: x(3,n), h(n), f
@@ -108,154 +118,191 @@ contains
   integer, allocatable, intent(inout) :: list(:)
   integer, intent(out) :: count(n)
   type(cell_grid) :: grid
-  integer(i8), allocatable :: astart(:), bstart(:)
-  integer, allocatable :: alist(:), acount(:), blist(:), bcount(:)
-  integer(i8) :: ka, kb
-  integer :: i
+  type(chunk_list), allocatable :: own(:)
+  integer(i8), allocatable :: slot(:,:)
+  integer, allocatable :: acount(:), bcount(:)
+  integer(i8) :: need
+  integer :: nslab
 
   call make_grid(n, ndim, x, h, f, grid)
-  allocate(astart(n+1), acount(n), bcount(n), bstart(n+1))
-  call gather_own(n, x, h, f, grid, acount, alist)
-  call prefix_sum(n, acount, astart)
-
-  call transpose_smaller(n, h, astart, alist, bcount, bstart, blist)
-
+  allocate(acount(n), bcount(n))
+  call gather_own(n, x, h, f, grid, acount, own)
+  call count_smaller(n, h, own, bcount, nslab, slot)
   count = acount + bcount
   call prefix_sum(n, count, start)
-  if (.not. allocated(list)) allocate(list(max(start(n+1) - 1, 1_i8)))
-  if (size(list, kind=i8) < start(n+1) - 1) then
-   deallocate(list)
-   allocate(list(start(n+1) - 1 + (start(n+1) - 1)/4))
+  need = start(n+1) - 1
+  if (allocated(list)) then
+   if (size(list, kind=i8) < need) deallocate(list)
   endif
-  !$omp parallel do default(none) schedule(static) private(ka, kb) if(n >= min_parallel) &
-  !$omp shared(alist, astart, blist, bstart, list, n, start)
-  do i = 1, n
-   ka = astart(i+1) - astart(i)
-   kb = bstart(i+1) - bstart(i)
-   list(start(i):start(i)+ka-1) = alist(astart(i):astart(i+1)-1)
-   list(start(i)+ka:start(i+1)-1) = blist(bstart(i):bstart(i)+kb-1)
-  enddo
-  !$omp end parallel do
+  if (.not. allocated(list)) allocate(list(max(need + need/4, 1_i8)))
+  call fill_own(n, own, start, list)
+  call fill_smaller(n, h, start, acount, nslab, slot, list)
  end subroutine build_neighbours
 
- !> Step 2: B_j = { i : j in A_i, h_j < h_i }, each ordered by i.  Slabs of i are
- !! counted and filled in parallel at per-slab offsets, so the result is the
- !! serial one whatever the thread count.
- subroutine transpose_smaller(n, h, astart, alist, bcount, bstart, blist)
+ !> Step 2, counting: how many i have j in A_i with h_j < h_i (bcount(j)), and for each slab
+ !! of i the place of its first such i among them (slot(j, slab), 0-based), so that the
+ !! filling in parallel slabs orders each B_j by i whatever the thread count.
+ subroutine count_smaller(n, h, own, bcount, nslab, slot)
   !$ use omp_lib, only: omp_get_max_threads
   integer, intent(in) :: n
   real(dp), intent(in) :: h(n)
-  integer(i8), intent(in) :: astart(n+1)
-  integer, intent(in) :: alist(:)
-  integer, intent(out) :: bcount(n)
-  integer(i8), intent(out) :: bstart(n+1)
-  integer, allocatable, intent(out) :: blist(:)
-  integer(i8), allocatable :: slot(:,:)     ! per-slab counts, then per-slab write positions
-  integer(i8) :: k, pos, c
-  integer :: nslab, slab, t, i, j
+  type(chunk_list), intent(in) :: own(:)
+  integer, intent(out) :: bcount(n), nslab
+  integer(i8), allocatable, intent(out) :: slot(:,:)
+  integer(i8) :: pos, c
+  integer :: t, j
 
   nslab = 1
   !$ nslab = omp_get_max_threads()
-  slab = (n + nslab - 1)/nslab
+  nslab = max(1, min(nslab, size(own)))
   allocate(slot(n, nslab))
-  !$omp parallel do default(none) schedule(static, 1) private(i, j, k) if(n >= min_parallel) &
-  !$omp shared(alist, astart, h, n, nslab, slab, slot)
+  !$omp parallel do default(none) schedule(static, 1) if(n >= min_parallel) &
+  !$omp shared(h, n, nslab, own, slot)
   do t = 1, nslab
    slot(:,t) = 0
-   do i = (t - 1)*slab + 1, min(t*slab, n)
-    do k = astart(i), astart(i+1) - 1
-     j = alist(k)
-     if (h(j) < h(i)) slot(j,t) = slot(j,t) + 1
-    enddo
-   enddo
+   call visit_smaller(t, nslab, n, h, own, slot(:,t))
   enddo
   !$omp end parallel do
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
-  !$omp shared(bcount, n, slot)
-  do j = 1, n
-   bcount(j) = int(sum(slot(j,:)))
-  enddo
-  !$omp end parallel do
-  call prefix_sum(n, bcount, bstart)
   !$omp parallel do default(none) schedule(static) private(t, pos, c) if(n >= min_parallel) &
-  !$omp shared(bstart, n, nslab, slot)
+  !$omp shared(bcount, n, nslab, slot)
   do j = 1, n
-   pos = bstart(j)
+   pos = 0
    do t = 1, nslab
     c = slot(j,t)
     slot(j,t) = pos
     pos = pos + c
    enddo
+   bcount(j) = int(pos)
   enddo
   !$omp end parallel do
-  allocate(blist(max(bstart(n+1) - 1, 1_i8)))
-  !$omp parallel do default(none) schedule(static, 1) private(i, j, k) if(n >= min_parallel) &
-  !$omp shared(alist, astart, blist, h, n, nslab, slab, slot)
+ end subroutine count_smaller
+
+ !> For slab t of nslab (a contiguous range of chunks): add 1 to cnt(j) for each i of the
+ !! slab with j in A_i and h_j < h_i.
+ subroutine visit_smaller(t, nslab, n, h, own, cnt)
+  integer, intent(in) :: t, nslab, n
+  real(dp), intent(in) :: h(n)
+  type(chunk_list), intent(in) :: own(:)
+  integer(i8), intent(inout) :: cnt(n)
+  integer :: ic, i, k, j, pos
+  do ic = slab_first(t, nslab, size(own)), slab_first(t + 1, nslab, size(own)) - 1
+   pos = 0
+   do i = own(ic)%first, own(ic)%last
+    do k = pos + 1, pos + own(ic)%count(i - own(ic)%first + 1)
+     j = own(ic)%items(k)
+     if (h(j) < h(i)) cnt(j) = cnt(j) + 1
+    enddo
+    pos = pos + own(ic)%count(i - own(ic)%first + 1)
+   enddo
+  enddo
+ end subroutine visit_smaller
+
+ !> First chunk of slab t when nchunk chunks are cut into nslab contiguous slabs.
+ pure integer function slab_first(t, nslab, nchunk)
+  integer, intent(in) :: t, nslab, nchunk
+  slab_first = int((int(t - 1, i8)*nchunk)/nslab) + 1
+ end function slab_first
+
+ !> Step 3, own part: list(start(i) : start(i) + |A_i| - 1) = A_i; each chunk is freed once copied.
+ subroutine fill_own(n, own, start, list)
+  integer, intent(in) :: n
+  type(chunk_list), intent(inout) :: own(:)
+  integer(i8), intent(in) :: start(n+1)
+  integer, intent(inout) :: list(:)
+  integer :: ic
+  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp shared(list, own, start)
+  do ic = 1, size(own)
+   call copy_rows(own(ic), start, list)     ! row by row: each B_i follows its A_i
+   deallocate(own(ic)%items)
+  enddo
+  !$omp end parallel do
+ end subroutine fill_own
+
+ !> The A rows of one chunk into their places in list.
+ subroutine copy_rows(c, start, list)
+  type(chunk_list), intent(in) :: c
+  integer(i8), intent(in) :: start(:)
+  integer, intent(inout) :: list(:)
+  integer :: i, pos, k
+  pos = 0
+  do i = c%first, c%last
+   k = c%count(i - c%first + 1)
+   list(start(i):start(i)+k-1) = c%items(pos+1:pos+k)
+   pos = pos + k
+  enddo
+ end subroutine copy_rows
+
+ !> Step 3, transposed part: B_j = { i : j in A_i, h_j < h_i }, ordered by i, after A_j in
+ !! list; A_i is read back from list, slabs of i filled in parallel at their slot offsets.
+ subroutine fill_smaller(n, h, start, acount, nslab, slot, list)
+  integer, intent(in) :: n, nslab
+  real(dp), intent(in) :: h(n)
+  integer(i8), intent(in) :: start(n+1)
+  integer, intent(in) :: acount(n)
+  integer(i8), intent(inout) :: slot(n, nslab)
+  integer, intent(inout) :: list(:)
+  integer(i8) :: k
+  integer :: t, i, j, nchunk, lo, hi
+  nchunk = (n + chunk_size - 1)/chunk_size
+  !$omp parallel do default(none) schedule(static, 1) private(i, j, k, lo, hi) if(n >= min_parallel) &
+  !$omp shared(acount, h, list, n, nchunk, nslab, slot, start)
   do t = 1, nslab
-   do i = (t - 1)*slab + 1, min(t*slab, n)
-    do k = astart(i), astart(i+1) - 1
-     j = alist(k)
+   lo = (slab_first(t, nslab, nchunk) - 1)*chunk_size + 1
+   hi = min((slab_first(t + 1, nslab, nchunk) - 1)*chunk_size, n)
+   do i = lo, hi
+    do k = start(i), start(i) + acount(i) - 1
+     j = list(k)
      if (h(j) < h(i)) then
-      blist(slot(j,t)) = i
+      list(start(j) + acount(j) + slot(j,t)) = i
       slot(j,t) = slot(j,t) + 1
      endif
     enddo
    enddo
   enddo
   !$omp end parallel do
- end subroutine transpose_smaller
+ end subroutine fill_smaller
 
- !> Step 1 for all particles in one scan: the own lists A_i, concatenated in i order.
- !! Contiguous chunks of particles fill buffers of their own (any thread may take
- !! any chunk), which are joined in chunk order, so the result is deterministic.
- subroutine gather_own(n, x, h, f, grid, acount, alist)
+ !> Step 1 for all particles in one scan: the own lists A_i of each chunk of chunk_size
+ !! consecutive particles.  A chunk is scanned into a scratch buffer of the thread (any
+ !! thread may take any chunk; the buffer grows as needed and is reused) and kept at its
+ !! exact size, so the result is deterministic and no memory is held beyond the lists and
+ !! one buffer per thread.
+ subroutine gather_own(n, x, h, f, grid, acount, own)
   integer, intent(in) :: n
   real(dp), intent(in) :: x(3,n), h(n), f
   type(cell_grid), intent(in) :: grid
   integer, intent(out) :: acount(n)
-  integer, allocatable, intent(out) :: alist(:)
-  type :: chunk_buffer
-   integer, allocatable :: items(:)
-   integer :: used = 0
-  end type chunk_buffer
-  type(chunk_buffer), allocatable :: buf(:)
-  integer, allocatable :: tmp(:)
-  integer :: nchunk, csize, ic, i, first, used, need
-  integer(i8) :: total, pos
+  type(chunk_list), allocatable, intent(out) :: own(:)
+  integer, allocatable :: scratch(:), tmp(:)
+  integer :: nchunk, ic, i, used, need
 
-  csize = 256
-  nchunk = (n + csize - 1)/csize
-  allocate(buf(nchunk))
-  !$omp parallel do default(none) schedule(dynamic) private(i, first, used, need, tmp) if(n >= min_parallel) &
-  !$omp shared(acount, buf, csize, f, grid, h, n, x)
+  nchunk = (n + chunk_size - 1)/chunk_size
+  allocate(own(nchunk))
+  !$omp parallel default(none) private(ic, i, used, need, scratch, tmp) if(n >= min_parallel) &
+  !$omp shared(acount, f, grid, h, n, nchunk, own, x)
+  allocate(scratch(64*chunk_size))
+  !$omp do schedule(dynamic)
   do ic = 1, nchunk
-   first = (ic - 1)*csize + 1
-   allocate(buf(ic)%items(64*csize))
+   own(ic)%first = (ic - 1)*chunk_size + 1
+   own(ic)%last = min(ic*chunk_size, n)
    used = 0
-   do i = first, min(first + csize - 1, n)
-    call scan_own(i, n, x, h, f, grid, acount(i), buf(ic)%items(used+1:))
+   do i = own(ic)%first, own(ic)%last
+    call scan_own(i, n, x, h, f, grid, acount(i), scratch(used+1:))
     need = used + acount(i)
-    if (need >= size(buf(ic)%items)) then      ! full (one slot stays free): grow, rescan i
+    if (need >= size(scratch)) then      ! full (one slot stays free): grow, rescan i
      allocate(tmp(2*need))
-     tmp(1:used) = buf(ic)%items(1:used)
-     call move_alloc(tmp, buf(ic)%items)
-     call scan_own(i, n, x, h, f, grid, acount(i), buf(ic)%items(used+1:))
+     tmp(1:used) = scratch(1:used)
+     call move_alloc(tmp, scratch)
+     call scan_own(i, n, x, h, f, grid, acount(i), scratch(used+1:))
     endif
     used = need
    enddo
-   buf(ic)%used = used
+   own(ic)%items = scratch(1:used)
+   own(ic)%count = acount(own(ic)%first:own(ic)%last)
   enddo
-  !$omp end parallel do
-  total = 0
-  do ic = 1, nchunk
-   total = total + buf(ic)%used
-  enddo
-  allocate(alist(max(total, 1_i8)))
-  pos = 0
-  do ic = 1, nchunk
-   alist(pos+1:pos+buf(ic)%used) = buf(ic)%items(1:buf(ic)%used)
-   pos = pos + buf(ic)%used
-  enddo
+  !$omp end do
+  !$omp end parallel
  end subroutine gather_own
 
  !> Offsets start(1:n+1) of a compressed list with the given counts (start(1) = 1).
