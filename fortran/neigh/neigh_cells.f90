@@ -19,12 +19,16 @@
 !! A `neighbour_list` is reused over several steps: built with f = 1 + skin
 !! from the reference positions x0 and lengths h0 (caller-owned state, so that
 !! a restarted run rebuilds exactly the list it had), it stays valid while
-!! every particle satisfies |x_i - x0_i| + (h_i - h0_i) <= skin h0_i (then no
-!! pair closer than h_i + h_j can be missing); the pair loops skip candidates
-!! outside the support.
+!! every particle satisfies |x_i - x0_i - c| + (h_i - h0_i) <= skin h0_i for one
+!! common displacement c (then no pair closer than h_i + h_j can be missing: a pair
+!! outside the list was (1 + skin)(h0_i + h0_j) apart, and x_i - x_j moved by at most
+!! |x_i - x0_i - c| + |x_j - x0_j - c|); c is the midrange of the displacements, so a body
+!! that moves as a whole, or two that move against each other, use the whole skin of the
+!! pair before the list is rebuilt.  With boundary planes c = 0 (a ghost moves as the
+!! mirror image of its source).  The pair loops skip candidates outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
- use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes
+ use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes, plane_none
  implicit none
  private
  public :: build_neighbours, update_neighbours
@@ -72,15 +76,18 @@ contains
   real(dp), intent(in) :: planes(3, max_planes)
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
+  real(dp) :: c(3)
   logical :: valid
   integer :: i, nt
 
   valid = h0(1) > 0.0_dp
   if (valid) then
+   c = 0.0_dp
+   if (all(nint(planes(1,:)) == plane_none)) c = common_displacement(n, ndim, x, x0)
    !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
-   !$omp shared(h, h0, n, nl, x, x0)
+   !$omp shared(c, h, h0, n, nl, x, x0)
    do i = 1, n
-    valid = valid .and. norm2(x(:,i) - x0(:,i)) + (h(i) - h0(i)) <= nl%skin*h0(i)
+    valid = valid .and. norm2(x(:,i) - x0(:,i) - c) + (h(i) - h0(i)) <= nl%skin*h0(i)
    enddo
    !$omp end parallel do
   endif
@@ -106,6 +113,25 @@ contains
   endif
   nl%builds = nl%builds + 1
  end subroutine update_neighbours
+
+ !> Midrange (min + max)/2 of the displacements x - x0 along each of the ndim axes [cm].
+ function common_displacement(n, ndim, x, x0) result(c)
+  integer, intent(in) :: n, ndim
+  real(dp), intent(in) :: x(3,n), x0(3,n)
+  real(dp) :: c(3), lo(3), hi(3)
+  integer :: i
+  lo = huge(1.0_dp)
+  hi = -huge(1.0_dp)
+  !$omp parallel do default(none) schedule(static) reduction(min:lo) reduction(max:hi) &
+  !$omp if(n >= min_parallel) shared(n, x, x0)
+  do i = 1, n
+   lo = min(lo, x(:,i) - x0(:,i))
+   hi = max(hi, x(:,i) - x0(:,i))
+  enddo
+  !$omp end parallel do
+  c = 0.0_dp
+  c(1:ndim) = 0.5_dp*(lo(1:ndim) + hi(1:ndim))
+ end function common_displacement
 
  !> Build the symmetric neighbour list of all n particles for reach f (h_i + h_j).
  !! list is grown when it is too small, never truncated.  The own lists A_i are scanned
