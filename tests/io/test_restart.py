@@ -427,11 +427,15 @@ def test_documentation_covers_the_file(tmp_path, started):
 V1 = Path(__file__).resolve().parents[1] / "data"
 
 
-@pytest.mark.parametrize("name", ["restart_v1_sod.h5", "restart_v1_flyer_jc.h5"])
-def test_version_1_files_continue_bitwise(name):
+@pytest.mark.parametrize("name, bitwise", [("restart_v1_sod.h5", True),
+                                           ("restart_v1_flyer_jc.h5", False)])
+def test_version_1_files_continue(name, bitwise):
     """A file written by sphinxpy 0.1.0 before the refactor (format 1: no ids, EOS table only)
     is read, and the run continued from it equals an uninterrupted run of the same deck to
-    the stop time (which also stopped at the checkpoint's time), bit for bit."""
+    the stop time (which also stopped at the checkpoint's time).  Bit for bit where the
+    neighbour list was rebuilt at the same steps by 0.1.0 and today; the moving flyer's list is
+    rebuilt at other steps since the common-displacement skin criterion (docs/numerics-changes.md),
+    so its list reference (x0, h0) differs and the physical fields agree to 1e-12 of their size."""
     data = read_restart(V1 / name)
     assert data.format_version == 1
     assert np.array_equal(data.arrays["id"], np.arange(data.n_particles))
@@ -444,4 +448,9 @@ def test_version_1_files_continue_bitwise(name):
     reference.advance_to(stop)
     assert continued.state.step == reference.state.step
     for key, arr in reference.state.arrays(kept_only=True).items():
-        assert np.array_equal(arr, getattr(continued.state, key)), f"{name}: {key} differs"
+        got = getattr(continued.state, key)
+        if bitwise:
+            assert np.array_equal(arr, got), f"{name}: {key} differs"
+        elif key not in ("x0", "h0"):
+            error = np.abs(arr - got).max() / max(np.abs(arr).max(), 1e-300)
+            assert error <= 1e-12, f"{name}: {key} differs by {error:.2e} of its size (tol 1e-12)"
