@@ -45,8 +45,7 @@ contains
   call take_kept(ps, ctl)
   call derivatives(ps, ctl, mt, kept%nl, kept%gl)
   call keep(ps, ctl)
-  call timestep(ps, ctl, dt, limiter)
-  call first_bad(ps, ctl, bad, check)
+  call timestep(ps, ctl, dt, limiter, bad, check)
  end subroutine step_derivatives_and_dt
 
  !> Start from the kept list when the state's reference (x0, h0) and the controls it was
@@ -125,8 +124,7 @@ contains
                                 ps%e, ps%s)
    t = merge(t_end, t + dtu, last)
    nsteps = nsteps + 1
-   call timestep(ps, ctl, dt, limiter)
-   call first_bad(ps, ctl, bad, check)
+   call timestep(ps, ctl, dt, limiter, bad, check)
    if (bad > 0) then
     status = status_bad_state
     exit

@@ -46,7 +46,8 @@ contains
   allocate(hs%s(6,ns), hs%eps_p(ns), hs%w_p(ns))
  end subroutine half_step_init
 
- !> First half kick, drift of x, and the predicted state at the end of the step.
+ !> First half kick, drift of x, and the predicted state at the end of the step (one
+ !! parallel region: every update is per particle).
  subroutine kick_drift(ps, ctl, mt, dt, hs)
   type(particle_state), intent(inout) :: ps
   type(run_controls), intent(in) :: ctl
@@ -56,26 +57,22 @@ contains
   integer :: i, k, w
 
   call half_step_init(ps, ctl, hs)
-  if (ctl%has_strength) call strength_predict(ps, mt, dt, hs)
-  do k = 1, n_kicks
-   w = size(hs%kicks(k)%value, 1)
-   !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
-   !$omp shared(dt, hs, k, ps, w)
-   do i = 1, ps%n
+  !$omp parallel do default(none) schedule(static) private(k, w) if(ps%n >= min_parallel) &
+  !$omp shared(ctl, dt, hs, mt, ps)
+  do i = 1, ps%n
+   if (ctl%has_strength) call strength_predict(ps, mt, dt, hs, i)
+   do k = 1, n_kicks
+    w = size(hs%kicks(k)%value, 1)
     hs%value(1:w,i,k) = hs%kicks(k)%value(:,i) + 0.5_dp*dt*hs%kicks(k)%rate(:,i)
    enddo
-   !$omp end parallel do
-  enddo
-  !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
-  !$omp shared(dt, hs, ps)
-  do i = 1, ps%n
    ps%x(:,i) = ps%x(:,i) + dt*hs%value(:,i,kick_v)
+   call complete_kicks(dt, hs, i)
   enddo
   !$omp end parallel do
-  call complete_kicks(ps, dt, hs)
  end subroutine kick_drift
 
- !> Second half kick with the new derivatives; h from the density when asked.
+ !> Second half kick with the new derivatives; h from the density when asked (one
+ !! parallel region).
  subroutine kick(ps, ctl, mt, dt, hs)
   type(particle_state), intent(inout) :: ps
   type(run_controls), intent(in) :: ctl
@@ -83,90 +80,79 @@ contains
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
   real(dp) :: dinv
+  logical :: h_density
   integer :: i
 
-  if (ctl%has_strength) call strength_correct(ps, mt, dt, hs)
-  call complete_kicks(ps, dt, hs)
-  if (ctl%h_mode == h_mode_density) then
-   dinv = 1.0_dp/ctl%ndim
-   ! Scalar pow: glibc's vector pow (which gfortran may call in a vectorised loop) can
-   ! differ from the scalar one in the last bit, and results must not depend on that.
-   !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
-   !$omp shared(ctl, dinv, ps)
-   !GCC$ novector
-   do i = 1, ps%n
-    ps%h(i) = ctl%h_factor*(ps%m(i)/ps%rho(i))**dinv
-   enddo
-   !$omp end parallel do
-  endif
+  dinv = 1.0_dp/ctl%ndim
+  h_density = ctl%h_mode == h_mode_density
+  ! Scalar pow: glibc's vector pow (which gfortran may call in a vectorised loop) can
+  ! differ from the scalar one in the last bit, and results must not depend on that.
+  !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
+  !$omp shared(ctl, dinv, dt, h_density, hs, mt, ps)
+  !GCC$ novector
+  do i = 1, ps%n
+   if (ctl%has_strength) call strength_correct(ps, mt, dt, hs, i)
+   call complete_kicks(dt, hs, i)
+   if (h_density) ps%h(i) = ctl%h_factor*(ps%m(i)/ps%rho(i))**dinv
+  enddo
+  !$omp end parallel do
  end subroutine kick
 
- !> value = value^{n+1/2} + dt/2 rate for every integrated pair.
- subroutine complete_kicks(ps, dt, hs)
-  type(particle_state), intent(in) :: ps
+ !> value = value^{n+1/2} + dt/2 rate of particle i for every integrated pair.
+ subroutine complete_kicks(dt, hs, i)
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
-  integer :: i, k, w
+  integer, intent(in) :: i
+  integer :: k, w
   do k = 1, n_kicks
    if (.not. hs%kicks(k)%integrated) cycle
    w = size(hs%kicks(k)%value, 1)
-   !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
-   !$omp shared(dt, hs, k, ps, w)
-   do i = 1, ps%n
-    hs%kicks(k)%value(:,i) = hs%value(1:w,i,k) + 0.5_dp*dt*hs%kicks(k)%rate(:,i)
-   enddo
-   !$omp end parallel do
+   hs%kicks(k)%value(:,i) = hs%value(1:w,i,k) + 0.5_dp*dt*hs%kicks(k)%rate(:,i)
   enddo
  end subroutine complete_kicks
 
- !> Strength, first half kick: S^{n+1/2} with the yield of t^n, and the predicted S.
- subroutine strength_predict(ps, mt, dt, hs)
+ !> Strength, first half kick of particle i: S^{n+1/2} with the yield of t^n, and the
+ !! predicted S.
+ subroutine strength_predict(ps, mt, dt, hs, i)
   type(particle_state), intent(inout) :: ps
   type(material_table), intent(in) :: mt
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
+  integer, intent(in) :: i
   real(dp) :: deps, dwp, trial(6)
-  integer :: i, k
-  !$omp parallel do default(none) schedule(static) private(k,deps,dwp,trial) if(ps%n >= min_parallel) &
-  !$omp shared(dt, hs, mt, ps)
-  do i = 1, ps%n
-   k = ps%mat(i) + 1
-   trial = ps%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
-   call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
-                       ps%eps_p(i), ps%epsdot_p(i), ps%w_p(i), trial, 0.5_dp*dt, hs%s(:,i), &
-                       deps, dwp)
-   hs%eps_p(i) = ps%eps_p(i) + deps
-   hs%w_p(i) = ps%w_p(i) + dwp
-   ! the predicted S, with the yield of t^n (eps_p^n) and the hardness of W_p^{n+1/2}
-   trial = hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
-   call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
-                       ps%eps_p(i), ps%epsdot_p(i), hs%w_p(i), trial, 0.5_dp*dt, ps%s(:,i), &
-                       deps, dwp)
-  enddo
-  !$omp end parallel do
+  integer :: k
+  k = ps%mat(i) + 1
+  trial = ps%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
+  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
+                      ps%eps_p(i), ps%epsdot_p(i), ps%w_p(i), trial, 0.5_dp*dt, hs%s(:,i), &
+                      deps, dwp)
+  hs%eps_p(i) = ps%eps_p(i) + deps
+  hs%w_p(i) = ps%w_p(i) + dwp
+  ! the predicted S, with the yield of t^n (eps_p^n) and the hardness of W_p^{n+1/2}
+  trial = hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
+  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
+                      ps%eps_p(i), ps%epsdot_p(i), hs%w_p(i), trial, 0.5_dp*dt, ps%s(:,i), &
+                      deps, dwp)
  end subroutine strength_predict
 
- !> Strength, second half kick: S^{n+1}, eps_p^{n+1}, its rate over the step, W_p^{n+1}.
- subroutine strength_correct(ps, mt, dt, hs)
+ !> Strength, second half kick of particle i: S^{n+1}, eps_p^{n+1}, its rate over the step,
+ !! W_p^{n+1}.
+ subroutine strength_correct(ps, mt, dt, hs, i)
   type(particle_state), intent(inout) :: ps
   type(material_table), intent(in) :: mt
   real(dp), intent(in) :: dt
   type(half_step), intent(in) :: hs
+  integer, intent(in) :: i
   real(dp) :: deps, dwp, trial(6)
-  integer :: i, k
-  !$omp parallel do default(none) schedule(static) private(k,deps,dwp,trial) if(ps%n >= min_parallel) &
-  !$omp shared(dt, hs, mt, ps)
-  do i = 1, ps%n
-   k = ps%mat(i) + 1
-   trial = hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
-   call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
-                       hs%eps_p(i), ps%epsdot_p(i), hs%w_p(i), trial, 0.5_dp*dt, ps%s(:,i), &
-                       deps, dwp)
-   ps%epsdot_p(i) = (hs%eps_p(i) + deps - ps%eps_p(i))/dt
-   ps%eps_p(i) = hs%eps_p(i) + deps
-   ps%w_p(i) = hs%w_p(i) + dwp
-  enddo
-  !$omp end parallel do
+  integer :: k
+  k = ps%mat(i) + 1
+  trial = hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
+  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
+                      hs%eps_p(i), ps%epsdot_p(i), hs%w_p(i), trial, 0.5_dp*dt, ps%s(:,i), &
+                      deps, dwp)
+  ps%epsdot_p(i) = (hs%eps_p(i) + deps - ps%eps_p(i))/dt
+  ps%eps_p(i) = hs%eps_p(i) + deps
+  ps%w_p(i) = hs%w_p(i) + dwp
  end subroutine strength_correct
 
 end module step_leapfrog

@@ -14,28 +14,32 @@ module step_timestep
 
 contains
 
- !> Next dt [us] = cfl min of the votes, and which vote limited it.
- subroutine timestep(ps, ctl, dt, limiter)
+ !> Next dt [us] = cfl min of the votes, what limits it, and the first bad particle of the
+ !! state (as first_bad), in one pass over the particles.
+ subroutine timestep(ps, ctl, dt, limiter, bad, check)
   type(particle_state), intent(in) :: ps
   type(run_controls), intent(in) :: ctl
   real(dp), intent(out) :: dt
-  integer, intent(out) :: limiter
+  integer, intent(out) :: limiter, bad, check
   real(dp) :: dtc, dta, amag
   integer :: i
 
   dtc = huge(1.0_dp)
   dta = huge(1.0_dp)
-  !$omp parallel do default(none) schedule(static) private(amag) reduction(min:dtc,dta) if(ps%n >= min_parallel) &
-  !$omp shared(ps)
+  bad = huge(1)
+  !$omp parallel do default(none) schedule(static) private(amag) reduction(min:dtc,dta,bad) &
+  !$omp if(ps%n >= min_parallel) shared(ctl, ps)
   do i = 1, ps%n
    dtc = min(dtc, ps%h(i)/ps%vsig(i))
    amag = sqrt(ps%a(1,i)**2 + ps%a(2,i)**2 + ps%a(3,i)**2)
    if (amag > 0.0_dp) dta = min(dta, sqrt(ps%h(i)/amag))
+   if (particle_check(ps, ctl, i) /= 0) bad = min(bad, i)
   enddo
   !$omp end parallel do
   limiter = vote_courant
   if (dta < dtc) limiter = vote_acceleration
   dt = ctl%cfl*min(dtc, dta)
+  call bad_and_check(ps, ctl, bad, check)
  end subroutine timestep
 
  !> The first particle whose state fails a check (0: none), and which check it failed.
@@ -51,13 +55,22 @@ contains
    if (particle_check(ps, ctl, i) /= 0) bad = min(bad, i)
   enddo
   !$omp end parallel do
+  call bad_and_check(ps, ctl, bad, check)
+ end subroutine first_bad
+
+ !> bad = 0 and check = 0 when no particle failed (bad = huge), else the check bad failed.
+ subroutine bad_and_check(ps, ctl, bad, check)
+  type(particle_state), intent(in) :: ps
+  type(run_controls), intent(in) :: ctl
+  integer, intent(inout) :: bad
+  integer, intent(out) :: check
   if (bad == huge(1)) then
    bad = 0
    check = 0
   else
    check = particle_check(ps, ctl, bad)
   endif
- end subroutine first_bad
+ end subroutine bad_and_check
 
  !> The declared field checks of particle i, then the domain box (0: fine).
  integer function particle_check(ps, ctl, i)

@@ -76,21 +76,11 @@ contains
   real(dp), intent(in) :: planes(3, max_planes)
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
-  real(dp) :: c(3)
   logical :: valid
-  integer :: i, nt
+  integer :: nt
 
   valid = h0(1) > 0.0_dp
-  if (valid) then
-   c = 0.0_dp
-   if (all(nint(planes(1,:)) == plane_none)) c = common_displacement(n, ndim, x, x0)
-   !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
-   !$omp shared(c, h, h0, n, nl, x, x0)
-   do i = 1, n
-    valid = valid .and. norm2(x(:,i) - x0(:,i) - c) + (h(i) - h0(i)) <= nl%skin*h0(i)
-   enddo
-   !$omp end parallel do
-  endif
+  if (valid) valid = within_skin(n, ndim, x, h, x0, h0, planes, nl%skin)
   if (valid .and. allocated(nl%start)) return
   if (.not. valid) then
    x0 = x
@@ -114,24 +104,40 @@ contains
   nl%builds = nl%builds + 1
  end subroutine update_neighbours
 
- !> Midrange (min + max)/2 of the displacements x - x0 along each of the ndim axes [cm].
- function common_displacement(n, ndim, x, x0) result(c)
+ !> Whether every particle is within its skin of the reference: |x - x0 - c| + h - h0 <=
+ !! skin h0, with c the midrange (min + max)/2 of the displacements x - x0 along each of the
+ !! ndim axes [cm] (0 with boundary planes); one parallel region for both passes.
+ logical function within_skin(n, ndim, x, h, x0, h0, planes, skin) result(valid)
   integer, intent(in) :: n, ndim
-  real(dp), intent(in) :: x(3,n), x0(3,n)
+  real(dp), intent(in) :: x(3,n), h(n), x0(3,n), h0(n)
+  real(dp), intent(in) :: planes(3, max_planes)
+  real(dp), intent(in) :: skin
   real(dp) :: c(3), lo(3), hi(3)
+  logical :: common
   integer :: i
+  common = all(nint(planes(1,:)) == plane_none)
   lo = huge(1.0_dp)
   hi = -huge(1.0_dp)
-  !$omp parallel do default(none) schedule(static) reduction(min:lo) reduction(max:hi) &
-  !$omp if(n >= min_parallel) shared(n, x, x0)
-  do i = 1, n
-   lo = min(lo, x(:,i) - x0(:,i))
-   hi = max(hi, x(:,i) - x0(:,i))
-  enddo
-  !$omp end parallel do
+  valid = .true.
+  !$omp parallel default(none) private(c) if(n >= min_parallel) &
+  !$omp shared(common, h, h0, hi, lo, n, ndim, skin, valid, x, x0)
+  if (common) then
+   !$omp do schedule(static) reduction(min:lo) reduction(max:hi)
+   do i = 1, n
+    lo = min(lo, x(:,i) - x0(:,i))
+    hi = max(hi, x(:,i) - x0(:,i))
+   enddo
+   !$omp end do
+  endif
   c = 0.0_dp
-  c(1:ndim) = 0.5_dp*(lo(1:ndim) + hi(1:ndim))
- end function common_displacement
+  if (common) c(1:ndim) = 0.5_dp*(lo(1:ndim) + hi(1:ndim))
+  !$omp do schedule(static) reduction(.and.:valid)
+  do i = 1, n
+   valid = valid .and. norm2(x(:,i) - x0(:,i) - c) + (h(i) - h0(i)) <= skin*h0(i)
+  enddo
+  !$omp end do
+  !$omp end parallel
+ end function within_skin
 
  !> Build the symmetric neighbour list of all n particles for reach f (h_i + h_j).
  !! list is grown when it is too small, never truncated.  The own lists A_i are scanned
