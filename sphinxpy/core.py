@@ -9,9 +9,18 @@ GIL released.  Point evaluators for tests and post-processing are in :mod:`sphin
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
+
+#: OpenMP threads waiting for work sleep at once instead of spinning (libgomp spins ~3 ms
+#: by default), unless the user chose a policy: on a shared machine a spinning thread takes
+#: the core its partner needs (the rings on 2 threads at a load of ~7 on 2 cores: 3.4x the
+#: wall time and 3.1x the CPU time of the passive policy; docs/benchmarks.md).  libgomp reads
+#: the variable when it is loaded, that is on the import of _core below.
+if "OMP_WAIT_POLICY" not in os.environ and "GOMP_SPINCOUNT" not in os.environ:
+    os.environ["OMP_WAIT_POLICY"] = "passive"
 
 from sphinxpy import _core
 from sphinxpy.errors import CoreError

@@ -193,7 +193,8 @@ def cmd_info(args) -> int:
     print(f"numpy       {numpy.__version__}")
     print(f"platform    {platform.platform()}, {os.cpu_count()} cpus")
     print(f"openmp      {core.threads()} threads (OMP_NUM_THREADS="
-          f"{os.environ.get('OMP_NUM_THREADS', 'unset')})")
+          f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, OMP_WAIT_POLICY="
+          f"{os.environ.get('OMP_WAIT_POLICY', 'unset')})")
     print(f"compiler    {core.build_info()}")
     return 0
 

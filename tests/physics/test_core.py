@@ -1,6 +1,10 @@
 """The Fortran core: EOS codes, conservation identities of the pair loops, and
 results that do not depend on the number of OpenMP threads."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -132,3 +136,17 @@ def test_time_step_collapse_is_reported():
     core.derivatives(st, ctl, GAS)
     res = core.advance(st, ctl, GAS, 1e9, 10)
     assert res.status == "time step collapse" and res.nsteps == 1, res
+
+
+@pytest.mark.parametrize("user, expected", [({}, "passive"),
+                                            ({"OMP_WAIT_POLICY": "active"}, "active"),
+                                            ({"GOMP_SPINCOUNT": "1000"}, "unset")])
+def test_openmp_wait_policy_defaults_to_passive(user, expected):
+    """Importing the core sets OMP_WAIT_POLICY = passive only when the user set no policy."""
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+    env.update(user)
+    out = subprocess.run([sys.executable, "-c", "import os, sphinxpy.core; "
+                          "print(os.environ.get('OMP_WAIT_POLICY', 'unset'))"],
+                         env=env, capture_output=True, text=True, check=True)
+    got = out.stdout.strip().splitlines()[-1]
+    assert got == expected, f"OMP_WAIT_POLICY after import: {got}, expected {expected}"
