@@ -261,7 +261,7 @@ def section_memory(quick: bool):
 # ------------------------------------------------------------------ 7. oblique impact
 def section_oblique(quick: bool, full: bool):
     top = core.threads()
-    print(f"\n## 7. The paper's oblique impact, {top} threads (wall clock)")
+    print(f"\n## 7. The paper's oblique impact, {top} threads (wall clock and CPU time)")
     t0 = time.perf_counter()
     sim = P.start(P.oblique_impact(stop_us=20.0), "oblique.deck")
     setup = time.perf_counter() - t0
@@ -276,13 +276,16 @@ def section_oblique(quick: bool, full: bool):
         return
     steps = 10 if quick else 40
     r = P.time_steps(sim, steps, top)
-    per_step = r["wall"] / r["steps"]
+    per_step, cpu_step = r["wall"] / r["steps"], r["cpu"] / r["steps"]
     dt_mean = st.t / st.step
-    projected = per_step * 20.0 / dt_mean
-    print(f"n = {st.n}: set-up {setup:.0f} s; {r['steps']} steps in {r['wall']:.1f} s "
-          f"({1e6 * per_step / st.n:.2f} us per particle-step, {r['builds']} list builds), "
-          f"mean dt {dt_mean:.2e} us: to 20 us at that rate {projected / 60:.0f} min "
-          f"(a projection; --full runs it)")
+    nsteps = 20.0 / dt_mean
+    two_cores = (f", {cpu_step * nsteps / 60 / 1.85:.0f} min on 2 cores at a 2-thread speed-up "
+                 f"of 1.85" if top == 1 else "")
+    print(f"n = {st.n}: set-up {setup:.0f} s; {r['steps']} steps in {r['wall']:.1f} s wall, "
+          f"{r['cpu']:.1f} s CPU ({1e6 * cpu_step / st.n:.2f} us CPU per particle-step, "
+          f"{r['builds']} list builds), mean dt {dt_mean:.2e} us: to 20 us ({nsteps:.0f} steps) "
+          f"at that rate {per_step * nsteps / 60:.0f} min wall, {cpu_step * nsteps / 60:.0f} "
+          f"min CPU{two_cores} (a projection; --full runs it)")
 
 
 def main():
