@@ -32,6 +32,9 @@ def _dim(length=0, mass=0, time=0, angle=0, temperature=0):
 DIMENSIONS = {
     "dimensionless": _dim(),
     "length": _dim(length=1),
+    "area": _dim(length=2),
+    "volume": _dim(length=3),
+    "inverse_volume": _dim(length=-3),
     "mass": _dim(mass=1),
     "time": _dim(time=1),
     "angle": _dim(angle=1),
@@ -55,6 +58,9 @@ DIMENSIONS = {
 INTERNAL_UNITS = {
     "dimensionless": "1",
     "length": "cm",
+    "area": "cm^2",
+    "volume": "cm^3",
+    "inverse_volume": "1/cm^3",
     "mass": "g",
     "time": "us",
     "angle": "rad",

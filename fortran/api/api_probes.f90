@@ -129,6 +129,7 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat)
  use neigh_cells, only: build_neighbours
  use sph_kinematics, only: kinematics
  use bnd_ghosts, only: ghost_list
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ndim, renormalise
  double precision, intent(in) :: x(3,n), v(3,n), h(n), m(n), rho(n)
@@ -140,16 +141,17 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat)
  double precision, allocatable :: rhow(:), drhodt(:), divv(:), curlv(:), bone(:,:,:)
  integer :: i
  type(ghost_list) :: no_ghosts
+ type(pair_rule) :: no_cuts
  allocate(nstart(n+1), counts(n), drhodt(n), divv(n), curlv(n))
  call build_neighbours(n, ndim, x, h, 1d0, nstart, nlist, counts)
  rhow = rho
  if (renormalise /= 0) then
   call kinematics(n, ndim, n, n, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
-                  curlv, counts, gradv, bmat)
+                  curlv, counts, gradv, bmat, no_cuts)
  else
   allocate(bone(3,3,1))
   call kinematics(n, ndim, n, 1, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
-                  curlv, counts, gradv, bone)
+                  curlv, counts, gradv, bone, no_cuts)
   bmat = 0d0
   do i = 1, 3
    bmat(i,i,:) = 1d0

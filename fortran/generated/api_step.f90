@@ -7,16 +7,18 @@
 
 !> Every time derivative of the state (one evaluation) and the next dt.
 subroutine derivatives(&
-   n, n_strength, n_mls, nmat, id, x, v, e, &
-   rho, h, m, mat, body, a, dedt, drhodt, &
-   dhdt, x0, h0, p, cs, divv, curlv, vsig, &
-   nneigh, s, dsdt, eps_p, epsdot_p, w_p, mls_order, method_id, &
-   eos_id, eos_par, strength_id, strength_par, ctl_real, ctl_int, dt, limiter, &
-   bad, failed_check)
+   n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat, id, &
+   x, v, e, rho, h, m, mat, body, &
+   a, dedt, drhodt, dhdt, x0, h0, p, cs, &
+   divv, curlv, vsig, nneigh, s, dsdt, eps_p, epsdot_p, &
+   w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, flaws_start, &
+   flaws, bonds_start, bonds, mls_order, method_id, eos_id, eos_par, strength_id, &
+   strength_par, damage_id, damage_par, ctl_real, ctl_int, dt, limiter, bad, &
+   failed_check)
  use sph_state, only: particle_state, run_controls, material_table, bind_controls
  use step_driver, only: step_derivatives_and_dt
  implicit none
- integer, intent(in) :: n, n_strength, n_mls, nmat
+ integer, intent(in) :: n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat
  integer(kind=8), intent(inout), target :: id(n)   ! [1]
  double precision, intent(inout), target :: x(3,n)   ! [cm]
  double precision, intent(inout), target :: v(3,n)   ! [cm/us]
@@ -43,19 +45,34 @@ subroutine derivatives(&
  double precision, intent(inout), target :: eps_p(n_strength)   ! [1]
  double precision, intent(inout), target :: epsdot_p(n_strength)   ! [1/us]
  double precision, intent(inout), target :: w_p(n_strength)   ! [Mbar]
+ double precision, intent(inout), target :: dcbrt(n_damage)   ! [1]
+ double precision, intent(inout), target :: dcbrtdt(n_damage)   ! [1/us]
+ integer, intent(inout), target :: n_active(n_damage)   ! [1]
+ integer, intent(inout), target :: n_load(n_damage)   ! [1]
+ integer, intent(inout), target :: n_flaws(n_damage)   ! [1]
+ double precision, intent(inout), target :: sigma1(n_damage)   ! [Mbar]
+ integer(kind=8), intent(inout), target :: flaws_start(n_damage+1)
+ double precision, intent(inout), target :: flaws(nv_flaws)
+ integer(kind=8), intent(inout), target :: bonds_start(n_damage+1)
+ integer(kind=8), intent(inout), target :: bonds(nv_bonds)
  integer, intent(inout), target :: mls_order(n_mls)   ! [1]
  integer, intent(in), target :: method_id(nmat)
  integer, intent(in), target :: eos_id(nmat)
  double precision, intent(in), target :: eos_par(10,nmat)
  integer, intent(in), target :: strength_id(nmat)
  double precision, intent(in), target :: strength_par(15,nmat)
- double precision, intent(in) :: ctl_real(36)
- integer, intent(in) :: ctl_int(11)
+ integer, intent(in), target :: damage_id(nmat)
+ double precision, intent(in), target :: damage_par(4,nmat)
+ double precision, intent(in) :: ctl_real(38)
+ integer, intent(in) :: ctl_int(18)
  double precision, intent(out) :: dt
  integer, intent(out) :: limiter, bad, failed_check
  !f2py threadsafe
  !f2py integer, intent(hide), depend(id) :: n = len(id)
  !f2py integer, intent(hide), depend(s) :: n_strength = shape(s,1)
+ !f2py integer, intent(hide), depend(dcbrt) :: n_damage = len(dcbrt)
+ !f2py integer, intent(hide), depend(flaws) :: nv_flaws = len(flaws)
+ !f2py integer, intent(hide), depend(bonds) :: nv_bonds = len(bonds)
  !f2py integer, intent(hide), depend(mls_order) :: n_mls = len(mls_order)
  !f2py integer, intent(hide), depend(method_id) :: nmat = len(method_id)
  type(particle_state) :: ps
@@ -88,12 +105,24 @@ subroutine derivatives(&
  ps%eps_p => eps_p
  ps%epsdot_p => epsdot_p
  ps%w_p => w_p
+ ps%dcbrt => dcbrt
+ ps%dcbrtdt => dcbrtdt
+ ps%n_active => n_active
+ ps%n_load => n_load
+ ps%n_flaws => n_flaws
+ ps%sigma1 => sigma1
+ ps%flaws_start => flaws_start
+ ps%flaws => flaws
+ ps%bonds_start => bonds_start
+ ps%bonds => bonds
  ps%mls_order => mls_order
  mt%method_id => method_id
  mt%eos_id => eos_id
  mt%eos_par => eos_par
  mt%strength_id => strength_id
  mt%strength_par => strength_par
+ mt%damage_id => damage_id
+ mt%damage_par => damage_par
  mt%nmat = nmat
  call bind_controls(ctl, ctl_real, ctl_int)
  call step_derivatives_and_dt(ps, ctl, mt, dt, limiter, bad, failed_check)
@@ -101,16 +130,18 @@ end subroutine derivatives
 
 !> Leapfrog steps from t to t_end (at most max_steps); new t, next dt, status.
 subroutine advance(&
-   n, n_strength, n_mls, nmat, id, x, v, e, &
-   rho, h, m, mat, body, a, dedt, drhodt, &
-   dhdt, x0, h0, p, cs, divv, curlv, vsig, &
-   nneigh, s, dsdt, eps_p, epsdot_p, w_p, mls_order, method_id, &
-   eos_id, eos_par, strength_id, strength_par, ctl_real, ctl_int, t, t_end, &
-   dt, max_steps, nsteps, status, bad, failed_check, limiter, builds)
+   n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat, id, &
+   x, v, e, rho, h, m, mat, body, &
+   a, dedt, drhodt, dhdt, x0, h0, p, cs, &
+   divv, curlv, vsig, nneigh, s, dsdt, eps_p, epsdot_p, &
+   w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, flaws_start, &
+   flaws, bonds_start, bonds, mls_order, method_id, eos_id, eos_par, strength_id, &
+   strength_par, damage_id, damage_par, ctl_real, ctl_int, t, t_end, dt, &
+   max_steps, nsteps, status, bad, failed_check, limiter, builds)
  use sph_state, only: particle_state, run_controls, material_table, bind_controls
  use step_driver, only: step_advance => advance
  implicit none
- integer, intent(in) :: n, n_strength, n_mls, nmat
+ integer, intent(in) :: n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat
  integer(kind=8), intent(inout), target :: id(n)   ! [1]
  double precision, intent(inout), target :: x(3,n)   ! [cm]
  double precision, intent(inout), target :: v(3,n)   ! [cm/us]
@@ -137,14 +168,26 @@ subroutine advance(&
  double precision, intent(inout), target :: eps_p(n_strength)   ! [1]
  double precision, intent(inout), target :: epsdot_p(n_strength)   ! [1/us]
  double precision, intent(inout), target :: w_p(n_strength)   ! [Mbar]
+ double precision, intent(inout), target :: dcbrt(n_damage)   ! [1]
+ double precision, intent(inout), target :: dcbrtdt(n_damage)   ! [1/us]
+ integer, intent(inout), target :: n_active(n_damage)   ! [1]
+ integer, intent(inout), target :: n_load(n_damage)   ! [1]
+ integer, intent(inout), target :: n_flaws(n_damage)   ! [1]
+ double precision, intent(inout), target :: sigma1(n_damage)   ! [Mbar]
+ integer(kind=8), intent(inout), target :: flaws_start(n_damage+1)
+ double precision, intent(inout), target :: flaws(nv_flaws)
+ integer(kind=8), intent(inout), target :: bonds_start(n_damage+1)
+ integer(kind=8), intent(inout), target :: bonds(nv_bonds)
  integer, intent(inout), target :: mls_order(n_mls)   ! [1]
  integer, intent(in), target :: method_id(nmat)
  integer, intent(in), target :: eos_id(nmat)
  double precision, intent(in), target :: eos_par(10,nmat)
  integer, intent(in), target :: strength_id(nmat)
  double precision, intent(in), target :: strength_par(15,nmat)
- double precision, intent(in) :: ctl_real(36)
- integer, intent(in) :: ctl_int(11)
+ integer, intent(in), target :: damage_id(nmat)
+ double precision, intent(in), target :: damage_par(4,nmat)
+ double precision, intent(in) :: ctl_real(38)
+ integer, intent(in) :: ctl_int(18)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt
  double precision, intent(in) :: t_end
@@ -153,6 +196,9 @@ subroutine advance(&
  !f2py threadsafe
  !f2py integer, intent(hide), depend(id) :: n = len(id)
  !f2py integer, intent(hide), depend(s) :: n_strength = shape(s,1)
+ !f2py integer, intent(hide), depend(dcbrt) :: n_damage = len(dcbrt)
+ !f2py integer, intent(hide), depend(flaws) :: nv_flaws = len(flaws)
+ !f2py integer, intent(hide), depend(bonds) :: nv_bonds = len(bonds)
  !f2py integer, intent(hide), depend(mls_order) :: n_mls = len(mls_order)
  !f2py integer, intent(hide), depend(method_id) :: nmat = len(method_id)
  type(particle_state) :: ps
@@ -185,12 +231,24 @@ subroutine advance(&
  ps%eps_p => eps_p
  ps%epsdot_p => epsdot_p
  ps%w_p => w_p
+ ps%dcbrt => dcbrt
+ ps%dcbrtdt => dcbrtdt
+ ps%n_active => n_active
+ ps%n_load => n_load
+ ps%n_flaws => n_flaws
+ ps%sigma1 => sigma1
+ ps%flaws_start => flaws_start
+ ps%flaws => flaws
+ ps%bonds_start => bonds_start
+ ps%bonds => bonds
  ps%mls_order => mls_order
  mt%method_id => method_id
  mt%eos_id => eos_id
  mt%eos_par => eos_par
  mt%strength_id => strength_id
  mt%strength_par => strength_par
+ mt%damage_id => damage_id
+ mt%damage_par => damage_par
  mt%nmat = nmat
  call bind_controls(ctl, ctl_real, ctl_int)
  call step_advance(ps, ctl, mt, t, t_end, dt, max_steps, nsteps, status, bad, failed_check, limiter, builds)

@@ -74,6 +74,28 @@ module sph_codes
  integer, parameter :: bp_z1 = 4   !< strength bodner-partom: bp_z1
  integer, parameter :: bp_n = 5   !< strength bodner-partom: bp_n
  integer, parameter :: bp_m = 6   !< strength bodner-partom: bp_m
+ ! family damage
+ integer, parameter :: code_damage_none = 0
+ integer, parameter :: code_damage_sphsf = 1
+ integer, parameter :: code_damage_benz_asphaug = 2
+ integer, parameter :: code_damage_grady_kipp = 3
+ integer, parameter :: code_damage_cagnoux_glenn = 4
+ integer, parameter :: code_damage_min_pressure = 5
+ integer, parameter :: code_damage_bonds = 6
+ integer, parameter :: max_code_damage = 6
+ integer, parameter :: nslot_damage = 4
+ integer, parameter :: sf_weibull_m = 1   !< damage sphsf: weibull_m
+ integer, parameter :: sf_sigma_u = 2   !< damage sphsf: sigma_u
+ integer, parameter :: sf_sigma_0 = 3   !< damage sphsf: sigma_0
+ integer, parameter :: sf_flaw_volume = 4   !< damage sphsf: flaw_volume
+ integer, parameter :: ba_weibull_k = 1   !< damage benz-asphaug: weibull_k
+ integer, parameter :: ba_weibull_m = 2   !< damage benz-asphaug: weibull_m
+ integer, parameter :: gk_weibull_k = 1   !< damage grady-kipp: weibull_k
+ integer, parameter :: gk_weibull_m = 2   !< damage grady-kipp: weibull_m
+ integer, parameter :: cg_spall_stress = 1   !< damage cagnoux-glenn: spall_stress
+ integer, parameter :: cg_spall_scatter = 2   !< damage cagnoux-glenn: spall_scatter
+ integer, parameter :: mp_p_min = 1   !< damage min-pressure: p_min
+ integer, parameter :: bond_stress = 1   !< damage bonds: bond_stress
  ! control choices
  integer, parameter :: method_sph = 0
  integer, parameter :: method_stress_difference = 1
@@ -83,6 +105,23 @@ module sph_codes
  integer, parameter :: h_mode_fixed = 0
  integer, parameter :: h_mode_density = 1
  integer, parameter :: h_mode_rate = 2
+ integer, parameter :: damage_coupling_yield = 1
+ integer, parameter :: damage_coupling_yield_shear = 2
+ integer, parameter :: damage_coupling_deviator = 3
+ integer, parameter :: damage_coupling_randles = 4
+ integer, parameter :: damage_separation_none = 0
+ integer, parameter :: damage_separation_pressure_sum = 1
+ integer, parameter :: damage_separation_exclude = 2
+ integer, parameter :: damage_separation_h_reduction = 3
+ integer, parameter :: damage_activation_stress = 1
+ integer, parameter :: damage_activation_strain = 2
+ integer, parameter :: damage_multiplier_count = 1
+ integer, parameter :: damage_multiplier_fraction = 2
+ integer, parameter :: damage_length_volume = 1
+ integer, parameter :: damage_length_h = 2
+ integer, parameter :: damage_length_support = 3
+ integer, parameter :: bond_criterion_principal = 1
+ integer, parameter :: bond_criterion_normal = 2
  ! statuses of a stepping call
  integer, parameter :: status_done = 0
  integer, parameter :: status_step_budget = 1
@@ -91,7 +130,8 @@ module sph_codes
  ! time-step votes (the limiter reported)
  integer, parameter :: vote_courant = 1
  integer, parameter :: vote_acceleration = 2
- integer, parameter :: n_votes = 2
+ integer, parameter :: vote_damage = 3
+ integer, parameter :: n_votes = 3
  ! per-particle checks (0: the particle is fine)
  integer, parameter :: check_x = 1   !< x finite
  integer, parameter :: check_v = 2   !< v finite
@@ -106,5 +146,7 @@ module sph_codes
  integer, parameter :: check_dsdt = 11   !< dsdt finite
  integer, parameter :: check_eps_p = 12   !< eps_p finite
  integer, parameter :: check_w_p = 13   !< w_p finite
- integer, parameter :: check_domain = 14   !< inside the domain
+ integer, parameter :: check_dcbrt = 14   !< dcbrt finite
+ integer, parameter :: check_dcbrtdt = 15   !< dcbrtdt finite
+ integer, parameter :: check_domain = 16   !< inside the domain
 end module sph_codes

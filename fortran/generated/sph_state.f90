@@ -40,6 +40,16 @@ module sph_state
   real(dp), pointer, contiguous :: eps_p(:) => null()   !< strength: equivalent plastic strain (sum of (sqrt(3J) - Y)/(3 mu) of the radial returns)
   real(dp), pointer, contiguous :: epsdot_p(:) => null()   !< strength: equivalent plastic strain rate of the last step
   real(dp), pointer, contiguous :: w_p(:) => null()   !< strength: plastic work per unit volume (sum of (q_trial^2 - q^2)/(6 mu) of the plastic corrections; the hardening of Bodner-Partom)
+  real(dp), pointer, contiguous :: dcbrt(:) => null()   !< damage: cube root of the damage, D^(1/3) (eq. 21)
+  real(dp), pointer, contiguous :: dcbrtdt(:) => null()   !< damage: rate of D^(1/3) (eq. 21); integrated by the damage package's half kicks, capped at (n_active/n_stored)^(1/3)
+  integer, pointer, contiguous :: n_active(:) => null()   !< damage: flaws activated so far (the largest number below the load); min-pressure: 1 once failed
+  integer, pointer, contiguous :: n_load(:) => null()   !< damage: flaws below the load of the last evaluation
+  integer, pointer, contiguous :: n_flaws(:) => null()   !< damage: flaws the particle has (the Poisson count; the stored ones are the weakest `keep`)
+  real(dp), pointer, contiguous :: sigma1(:) => null()   !< damage: maximum principal stress of -P I + S, the load of the flaws
+  integer(i8), pointer, contiguous :: flaws_start(:) => null()   !< offsets of flaws
+  real(dp), pointer, contiguous :: flaws(:) => null()   !< activation thresholds, ascending, in the units of the load: stress [Mbar] (activation = stress) or strain (activation = strain)
+  integer(i8), pointer, contiguous :: bonds_start(:) => null()   !< offsets of bonds
+  integer(i8), pointer, contiguous :: bonds(:) => null()   !< bonds: (8 partner id + image) * 2 + broken, ascending (image: the reflections of a ghost partner, one bit per axis)
   integer, pointer, contiguous :: mls_order(:) => null()   !< mls: MLS basis order the particle got (2, 1; 0 = the Shepard fallback; -1 = its material uses SPH)
  end type particle_state
 
@@ -56,6 +66,8 @@ module sph_state
   real(dp) :: eta2 = 0.0_dp   !< singularity guard eta^2/h^2
   real(dp) :: art_epsilon = 0.0_dp   !< artificial-stress strength epsilon (0: off)
   real(dp) :: smoothing_alpha = 0.0_dp   !< conservative-smoothing coefficient (0: off)
+  real(dp) :: crack_speed = 0.0_dp   !< crack growth speed over the sound speed (eq. 21)
+  real(dp) :: damage_max_change = 0.0_dp   !< largest change of D^(1/3) per step
   real(dp) :: gravity(3) = 0.0_dp   !< gravitational acceleration g [cm/us^2]
   integer :: method = 0   !< the deck's method
   integer :: mls_order = 0   !< MLS basis order: 1 linear, 2 quadratic
@@ -66,7 +78,14 @@ module sph_state
   logical :: h_rate = .false.   !< h follows dh/dt = (h/d) div v (integrated)
   logical :: balsara = .false.   !< Balsara switch
   integer :: art_n = 0   !< exponent n of f_ij^n
+  integer :: damage_coupling = 0   !< damage coupling (the deck's, auto resolved)
+  integer :: damage_separation = 0   !< damage separation (the deck's, auto resolved)
+  integer :: damage_activation = 0   !< damage activation (the deck's, auto resolved)
+  integer :: damage_multiplier = 0   !< damage multiplier (the deck's, auto resolved)
+  integer :: damage_length = 0   !< damage length (the deck's, auto resolved)
+  integer :: bond_criterion = 0   !< when a bond in tension breaks
   logical :: has_strength = .false.   !< package strength is active
+  logical :: has_damage = .false.   !< package damage is active
   logical :: has_mls = .false.   !< package mls is active
  end type run_controls
 
@@ -78,6 +97,8 @@ module sph_state
   real(dp), pointer, contiguous :: eos_par(:,:) => null()
   integer, pointer, contiguous :: strength_id(:) => null()
   real(dp), pointer, contiguous :: strength_par(:,:) => null()
+  integer, pointer, contiguous :: damage_id(:) => null()
+  real(dp), pointer, contiguous :: damage_par(:,:) => null()
  end type material_table
 
  !> One (value, rate) pair the leapfrog integrates, as (width, n) views.
@@ -109,7 +130,9 @@ contains
   ctl%eta2 = ctl_real(31)
   ctl%art_epsilon = ctl_real(32)
   ctl%smoothing_alpha = ctl_real(33)
-  ctl%gravity = ctl_real(34:36)
+  ctl%crack_speed = ctl_real(34)
+  ctl%damage_max_change = ctl_real(35)
+  ctl%gravity = ctl_real(36:38)
   ctl%method = ctl_int(1)
   ctl%mls_order = ctl_int(2)
   ctl%ndim = ctl_int(3)
@@ -119,8 +142,15 @@ contains
   ctl%h_rate = ctl_int(7) /= 0
   ctl%balsara = ctl_int(8) /= 0
   ctl%art_n = ctl_int(9)
-  ctl%has_strength = ctl_int(10) /= 0
-  ctl%has_mls = ctl_int(11) /= 0
+  ctl%damage_coupling = ctl_int(10)
+  ctl%damage_separation = ctl_int(11)
+  ctl%damage_activation = ctl_int(12)
+  ctl%damage_multiplier = ctl_int(13)
+  ctl%damage_length = ctl_int(14)
+  ctl%bond_criterion = ctl_int(15)
+  ctl%has_strength = ctl_int(16) /= 0
+  ctl%has_damage = ctl_int(17) /= 0
+  ctl%has_mls = ctl_int(18) /= 0
  end subroutine bind_controls
 
  !> The first failed check of particle i (0: every declared check passes).
@@ -179,6 +209,14 @@ contains
   endif
   if (ctl%has_strength .and. .not. (ieee_is_finite(ps%w_p(i)))) then
    state_check = check_w_p
+   return
+  endif
+  if (ctl%has_damage .and. .not. (ieee_is_finite(ps%dcbrt(i)))) then
+   state_check = check_dcbrt
+   return
+  endif
+  if (ctl%has_damage .and. .not. (ieee_is_finite(ps%dcbrtdt(i)))) then
+   state_check = check_dcbrtdt
    return
   endif
  end function state_check

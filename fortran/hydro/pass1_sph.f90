@@ -27,6 +27,7 @@ module sph_kinematics
  use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
  use sph_renormalise, only: correction_matrix, apply_correction
  use bnd_ghosts, only: ghost_list, ghost_columns
+ use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
  public :: kinematics, velocity_rates
@@ -38,7 +39,7 @@ contains
 
  !> Density (eq. 7) or its rate (eq. 1), div v, |curl v|, (strength) dv/dx (eq. 11), (nb = n) B_i.
  subroutine kinematics(n, ndim, ng, nb, x, v, h, m, nstart, nlist, ghosts, summation, rho, drhodt, &
-                       divv, curlv, nneigh, gradv, bmat)
+                       divv, curlv, nneigh, gradv, bmat, rule)
   integer, intent(in) :: n, ndim, ng   !< ng = n with strength, else 1 (gradv unused)
   integer, intent(in) :: nb            !< nb = n: renormalise (bmat formed), else 1 (unused)
   real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n)
@@ -51,6 +52,7 @@ contains
   integer, intent(out) :: nneigh(n)         !< neighbours inside the support
   real(dp), intent(out) :: gradv(3,3,ng)    !< velocity gradient dv^a/dx^b [1/us] (ng = n)
   real(dp), intent(out) :: bmat(3,3,nb)     !< correction matrices B_i [1] (nb = n)
+  type(pair_rule), intent(in) :: rule       !< pairs cut by damage or broken bonds
   real(dp) :: sigma, dx(3), dv(3), gw(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
               mj, r, hinv, hd, q, wsum, rhoi
   real(dp), allocatable :: hot(:,:)
@@ -80,7 +82,7 @@ contains
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp private(j,k,a,nn,mj,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r,hinv,hd,q,wsum,rhoi) &
   !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, m, n, ndim, nneigh, nstart) &
-  !$omp shared(own_volumes, renorm, rho, sigma, summation, v, with_grad, x)
+  !$omp shared(own_volumes, renorm, rho, sigma, summation, v, with_grad, x, rule)
   do i = 1, n
    wsum = m(i)*sigma*h_power(1.0_dp/h(i), ndim)*shape_f(0.0_dp)
    gv = 0.0_dp
@@ -94,6 +96,7 @@ contains
     hinv = 2.0_dp/(h(i) + hot(k_h,j))
     q = r*hinv
     if (q >= 2.0_dp) cycle
+    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
     nn = nn + 1
     hd = sigma*h_power(hinv, ndim)
     mj = hot(k_mv,j)

@@ -34,6 +34,7 @@ module pass2_mls
  use sph_artificial_stress, only: pair_factor
  use sph_kinematics, only: velocity_rates
  use sph_mls, only: mls_shape_gradient, max_basis
+ use damage_pairs, only: pair_rule, pair_cut
  use utils_tensor, only: voigt_dot, voigt_contract
  implicit none
  private
@@ -43,7 +44,8 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eq. 31, Galerkin form).
  subroutine forces_mls(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, &
-                       mls_flag, fused, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv)
+                       mls_flag, fused, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, &
+                       rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -60,6 +62,7 @@ contains
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused, else read
+  type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: sigma, kappa, dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
               rij(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, &
               pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi
@@ -74,7 +77,7 @@ contains
   !$omp shared(fused, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &
   !$omp private(hinv, hd, vdotx, muabs, pij, pri, ai, dei, mumax, mj, fij, w, voli, rowm, hi) &
-  !$omp private(mls_i, mls_j)
+  !$omp private(mls_i, mls_j) shared(rule)
   do i = 1, n
    hi = cache%hot(c_h,i)
    pri = cache%hot(c_prho2,i)
@@ -96,6 +99,7 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(hi, cache%hot(c_h,j))
     if (r2 >= 4.0_dp*hij*hij) cycle
+    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
     nn = nn + 1                  ! (a coincident neighbour still has W(0))
     call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)

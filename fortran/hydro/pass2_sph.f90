@@ -25,10 +25,11 @@ module pass2_sph
  use sph_kinds, only: dp, i8, min_parallel
  use kernel_cubic, only: kernel_norm
  use pair_kernel, only: pair_h, pair_gradient
- use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol
+ use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, c_p
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor
  use sph_kinematics, only: velocity_rates
+ use damage_pairs, only: pair_rule, pair_cut
  use utils_tensor, only: voigt_dot
  implicit none
  private
@@ -38,7 +39,7 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eqs. 8, 10).
  subroutine forces_sph(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, &
-                       a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv)
+                       a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -51,6 +52,7 @@ contains
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused (strength)
+  type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), &
               r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij
   integer(i8) :: k
@@ -59,7 +61,7 @@ contains
   sigma = kernel_norm(ndim)
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, sigma, a, dedt) &
-  !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv) &
+  !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv, rule) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij)
   do i = 1, n
@@ -77,6 +79,7 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
     if (r2 >= 4.0_dp*hij*hij) cycle
+    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
     nn = nn + 1
     if (r2 <= 0.0_dp) cycle
     call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)

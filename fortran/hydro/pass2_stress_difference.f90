@@ -34,6 +34,7 @@ module pass2_stress_difference
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor
  use sph_renormalise, only: surface_weight
+ use damage_pairs, only: pair_rule, pair_cut
  use utils_tensor, only: voigt_dot, voigt_contract
  implicit none
  private
@@ -43,7 +44,7 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eq. 32 + free surface).
  subroutine forces_stress_difference(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, &
-                                     bmat, divv, gradv, a, dedt, vsig)
+                                     bmat, divv, gradv, a, dedt, vsig, rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -55,6 +56,7 @@ contains
   real(dp), intent(in) :: divv(n)        !< renormalised div v [1/us] (pass 1)
   real(dp), intent(in) :: gradv(3,3,*)   !< renormalised dv^a/dx^b [1/us] (pass 1, strength)
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
+  type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: sigma, dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
               sgs(6), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, ai(3), dei, mumax, mj, fij, &
               pi_, rhoi, vj
@@ -64,7 +66,7 @@ contains
   sigma = kernel_norm(ndim)
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, bmat, divv, gradv) &
-  !$omp shared(sigma, a, dedt, vsig) &
+  !$omp shared(sigma, a, dedt, vsig, rule) &
   !$omp private(j, k, dx, dv, gw, gb, tg, asd, dsum, bi, rij, sgs, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, ai, dei, mumax, mj, fij, pi_, rhoi, vj)
   do i = 1, n
@@ -82,6 +84,7 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
     if (r2 >= 4.0_dp*hij*hij) cycle
+    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
     if (r2 <= 0.0_dp) cycle
     call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)

@@ -5,10 +5,12 @@
 !!   2 pass 1           density (eq. 7) or its rate (eq. 1), velocity gradient, div v, curl v
 !!                      (sph_kinematics; mls_kinematics for MLS; renormalised for the
 !!                      stress-difference method); skipped when pass 2 can form them itself
-!!   3 per particle     EOS (pressure, sound speed; longitudinal with strength), then the
-!!                      artificial stress R_i
-!!   4 pass 2           accelerations and heating (eqs. 8, 10; 32; 31), viscosity
-!!   5 after the pairs  dS/dt (eq. 12), dh/dt
+!!   3 per particle     EOS (pressure, sound speed; longitudinal with strength), damage (the
+!!                      load, eq. 21's rate, tension and deviator as the coupling lets them
+!!                      act), then the artificial stress R_i
+!!   4 pass 2           bonds that break; accelerations and heating (eqs. 8, 10; 32; 31),
+!!                      viscosity; pairs cut by damage or broken bonds leave every pair pass
+!!   5 after the pairs  dS/dt (eq. 12; damaged shear modulus), dh/dt
 !! Optional packages are called only when active (ctl%has_<package> or their control), so a
 !! deck that does not ask for them pays nothing.  The state is owned by the caller.
 module step_derivs
@@ -29,6 +31,10 @@ module step_derivs
  use eos, only: eos_update
  use strength, only: stress_rates, longitudinal_speed
  use ext_gravity, only: add_gravity
+ use damage_pairs, only: pair_rule, pair_rule_setup
+ use damage_step, only: damage_state, damage_shear
+ use damage_bonds, only: break_bonds
+ use sph_codes, only: damage_coupling_yield_shear
  implicit none
  private
  public :: derivatives, pressure_and_speed
@@ -46,6 +52,9 @@ contains
   integer, allocatable :: order_used(:), mls_flag(:), flage(:)
   type(force_cache) :: cache
   type(viscosity_params) :: visc
+  type(pair_rule) :: rule
+  real(dp), allocatable, target :: seff(:,:), heff(:)
+  real(dp), pointer, contiguous :: sforce(:,:), hpair(:)
   logical :: fused, any_mls, all_mls, summation, art
   integer :: ns, nb, nr, nm, mb
 
@@ -69,31 +78,42 @@ contains
   all_mls = any_mls .and. all(mls_flag == 1)
   ! 1 neighbours
   call update_neighbours(nl, ps%n, ctl%ndim, ps%x, ps%h, ps%x0, ps%h0, ctl%planes, gl)
+  ! pairs cut by damage or broken bonds; h of the pair sums (Randles' reduction)
+  call pair_rule_setup(ps, ctl, mt, gl, rule, heff)
+  hpair => ps%h
+  if (size(heff) == ps%n) hpair => heff
   ! 2 pass 1: the velocity gradient moves into the force pass when no switch or correction
   ! needs it first: for SPH that is one pair pass when the densities are evolved, for MLS
   ! two (A_i, then the forces).
   fused = .not. ctl%balsara .and. ctl%method /= method_stress_difference .and. &
           (.not. summation .or. all_mls)
   if (.not. (fused .or. all_mls)) &
-   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, ps%h, ps%m, nl%start, nl%list, gl, &
-                   summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat)
+   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, ps%m, nl%start, nl%list, gl, &
+                   summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat, rule)
   order_used = -1
   if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, ps%h, &
                                    ps%m, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
                                    .not. fused, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, &
                                    gradv, coef, order_used)
   if (any_mls .and. ctl%has_mls) ps%mls_order = order_used
-  ! 3 per particle: EOS, then the artificial stress R_i (epsilon > 0 only)
+  ! 3 per particle: EOS, damage, then the artificial stress R_i (epsilon > 0 only)
   call pressure_and_speed(ps, ctl, mt)
+  sforce => ps%s
+  if (ctl%has_damage) call damage_state(ps, ctl, mt, seff)
+  if (allocated(seff)) then
+   if (size(seff, 2) == ns .and. ns == ps%n) sforce => seff
+  endif
   nr = merge(ps%n, 1, ctl%art_epsilon > 0.0_dp)
   allocate(rart(6,nr))
-  if (nr == ps%n) call artificial_stress(ps%n, ctl%ndim, ns, ps%rho, ps%p, ps%s, &
+  if (nr == ps%n) call artificial_stress(ps%n, ctl%ndim, ns, ps%rho, ps%p, sforce, &
                                          ctl%art_epsilon, rart)
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, ps%h, ps%m, ps%rho, &
-                         ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, gl, cache)
+  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, hpair, ps%m, ps%rho, &
+                         ps%p, ps%cs, ps%divv, ps%curlv, sforce, rart, gl, cache)
+  if (rule%bonds) call break_bonds(ps%n, ctl%bond_criterion, ctl%has_strength, cache, nl%start, &
+                                   nl%list, rule)
   if (any_mls) then
    ! the ghosts' coefficients and methods are their sources', seen through the boundary
    allocate(coefe(0:3,mb,ps%n+gl%n), flage(ps%n+gl%n))
@@ -102,19 +122,22 @@ contains
    call ghost_int_columns(gl, ps%n, flage)
    call forces_mls(ps%n, ctl%ndim, ctl%has_strength, art, ctl%art_n, visc, cache, nl%start, &
                    nl%list, mb, coefe, flage, fused, ps%a, ps%dedt, ps%vsig, ps%drhodt, &
-                   ps%divv, ps%curlv, ps%nneigh, gradv)
+                   ps%divv, ps%curlv, ps%nneigh, gradv, rule)
   elseif (ctl%method == method_stress_difference) then
    call forces_stress_difference(ps%n, ctl%ndim, ctl%has_strength, art, ctl%art_n, visc, cache, &
-                                 nl%start, nl%list, bmat, ps%divv, gradv, ps%a, ps%dedt, ps%vsig)
+                                 nl%start, nl%list, bmat, ps%divv, gradv, ps%a, ps%dedt, ps%vsig, &
+                                 rule)
   else
    call forces_sph(ps%n, ctl%ndim, ctl%has_strength, art, ctl%art_n, visc, cache, nl%start, &
                    nl%list, fused, ps%a, ps%dedt, ps%vsig, ps%drhodt, ps%divv, ps%curlv, &
-                   ps%nneigh, gradv)
+                   ps%nneigh, gradv, rule)
   endif
   ! 5 after the pair pass
   if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &
                                           mt%strength_id, mt%strength_par, ps%rho, ps%p, &
                                           ps%e, ps%s, gradv, ps%dsdt)
+  if (ctl%has_damage .and. ctl%has_strength .and. &
+      ctl%damage_coupling == damage_coupling_yield_shear) call damage_shear(ps, mt, gradv)
   if (any(ctl%gravity /= 0.0_dp)) call add_gravity(ps%n, ctl%gravity, ps%a)
   if (ctl%h_mode == h_mode_rate) then
    ps%dhdt = (ps%h/ctl%ndim)*ps%divv

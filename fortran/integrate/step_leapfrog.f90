@@ -20,6 +20,7 @@ module step_leapfrog
  use sph_state, only: particle_state, run_controls, material_table, kick_pair, n_kicks, &
                       kick_v, bind_kicks
  use strength, only: plastic_update
+ use damage_step, only: damage_predict, damage_correct
  implicit none
  private
  public :: kick_drift, kick, half_step
@@ -29,6 +30,7 @@ module step_leapfrog
   type(kick_pair) :: kicks(n_kicks)
   real(dp), allocatable :: value(:,:,:)          !< (width, n, pair): v^{n+1/2}, e^{n+1/2}, ...
   real(dp), allocatable :: s(:,:), eps_p(:), w_p(:)   !< strength: S, eps_p, W_p at n+1/2
+  real(dp), allocatable :: dcbrt(:)              !< damage: D^(1/3) at n+1/2
  end type half_step
 
 contains
@@ -43,7 +45,7 @@ contains
   call bind_kicks(ps, ctl, hs%kicks)
   allocate(hs%value(3, ps%n, n_kicks))
   ns = size(ps%s, 2)
-  allocate(hs%s(6,ns), hs%eps_p(ns), hs%w_p(ns))
+  allocate(hs%s(6,ns), hs%eps_p(ns), hs%w_p(ns), hs%dcbrt(size(ps%dcbrt)))
  end subroutine half_step_init
 
  !> First half kick, drift of x, and the predicted state at the end of the step.
@@ -57,6 +59,7 @@ contains
 
   call half_step_init(ps, ctl, hs)
   if (ctl%has_strength) call strength_predict(ps, mt, dt, hs)
+  if (ctl%has_damage) call damage_predict(ps, ctl, mt, dt, hs%dcbrt, hs%s)
   do k = 1, n_kicks
    w = size(hs%kicks(k)%value, 1)
    !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
@@ -86,6 +89,7 @@ contains
   integer :: i
 
   if (ctl%has_strength) call strength_correct(ps, mt, dt, hs)
+  if (ctl%has_damage) call damage_correct(ps, ctl, mt, dt, hs%dcbrt)
   call complete_kicks(ps, dt, hs)
   if (ctl%h_mode == h_mode_density) then
    dinv = 1.0_dp/ctl%ndim

@@ -2,11 +2,13 @@
 !!
 !! Every package votes on the step with a named reason (sph_codes' vote_* codes; the caller
 !! reports which one limited it): hydrodynamics with the Courant limit h_i / vsig_i and the
-!! acceleration limit sqrt(h_i / |a_i|); dt = cfl min over votes and particles.  The check
+!! acceleration limit sqrt(h_i / |a_i|); dt = cfl min over votes and particles.  Damage limits
+!! the change of D^(1/3) in one step to damage_max_change: dt <= max_change / d(D^(1/3))/dt
+!! (not scaled by cfl; miluphcuda's limiter).  The check
 !! is the generated one of the declared fields (finite, positive) and the domain box.
 module step_timestep
  use sph_kinds, only: dp, min_parallel
- use sph_codes, only: vote_courant, vote_acceleration, check_domain
+ use sph_codes, only: vote_courant, vote_acceleration, vote_damage, check_domain
  use sph_state, only: particle_state, run_controls, state_check
  implicit none
  private
@@ -20,7 +22,7 @@ contains
   type(run_controls), intent(in) :: ctl
   real(dp), intent(out) :: dt
   integer, intent(out) :: limiter
-  real(dp) :: dtc, dta, amag
+  real(dp) :: dtc, dta, dtd, amag
   integer :: i
 
   dtc = huge(1.0_dp)
@@ -36,6 +38,18 @@ contains
   limiter = vote_courant
   if (dta < dtc) limiter = vote_acceleration
   dt = ctl%cfl*min(dtc, dta)
+  if (.not. ctl%has_damage) return
+  dtd = huge(1.0_dp)
+  !$omp parallel do default(none) schedule(static) reduction(min:dtd) if(ps%n >= min_parallel) &
+  !$omp shared(ctl, ps)
+  do i = 1, ps%n
+   if (ps%dcbrtdt(i) > 0.0_dp) dtd = min(dtd, ctl%damage_max_change/ps%dcbrtdt(i))
+  enddo
+  !$omp end parallel do
+  if (dtd < dt) then
+   dt = dtd
+   limiter = vote_damage
+  endif
  end subroutine timestep
 
  !> The first particle whose state fails a check (0: none), and which check it failed.

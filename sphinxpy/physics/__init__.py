@@ -7,8 +7,8 @@ and the generated Fortran binding (:mod:`sphinxpy.physics.codegen`) follow from 
 arguments of the generated binding).  A new package adds one line here.
 """
 
-from sphinxpy.physics import (artificial_stress, boundary, eos, gravity, hydro, method,
-                              smoothing, strength, viscosity)
+from sphinxpy.physics import (artificial_stress, boundary, damage, eos, gravity, hydro,
+                              method, smoothing, strength, viscosity)
 from sphinxpy.physics.registry import Layout
 
 PACKAGES = (
@@ -20,6 +20,7 @@ PACKAGES = (
     smoothing.PACKAGE,
     eos.PACKAGE,
     strength.PACKAGE,
+    damage.PACKAGE,
     method.MLS,
     gravity.PACKAGE,
 )

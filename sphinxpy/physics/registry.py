@@ -272,6 +272,9 @@ class Package:
     check : callable or None
         ``(deck) -> None``: raises :class:`~sphinxpy.deck.DeckError` for a deck that is
         valid keyword by keyword but inconsistent for the package.
+    initialise : callable or None
+        ``(state, deck, materials) -> None``: fills the package's fields once, when the
+        initial state is set up (e.g. flaws drawn from the deck's seed and the particle ids).
     """
 
     name: str
@@ -289,6 +292,7 @@ class Package:
     extra_energy: Callable | None = None
     scratch_bytes: Callable | None = None
     check: Callable | None = None
+    initialise: Callable | None = None
 
 
 class Layout:

@@ -79,4 +79,7 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
         else:
             st.e[sl] = energy_for_pressure(mats, st.mat[sl], st.rho[sl],
                                            np.full(sl.stop - sl.start, body["pressure"]))
+    for package in st.layout.packages:      # e.g. flaws from the deck's seed and the ids
+        if package.initialise is not None and st.layout.is_active(package):
+            package.initialise(st, deck, mats)
     return st
