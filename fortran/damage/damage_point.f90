@@ -66,17 +66,17 @@ contains
   enddo
  end function flaws_below
 
- !> Rate of D^(1/3) [1/us] (eq. 21): n C_g/R_s while D^(1/3) is below its cap, else 0.
- pure real(dp) function damage_growth(n_load, n_stored, dcbrt, top, multiplier, length, &
-                                      crack_speed, cs, vol, h, ndim)
+ !> Rate of D^(1/3) [1/us] (eq. 21): n C_g/R_s while a flaw is below the load, else 0 (the
+ !! half kicks hold D^(1/3) at its cap, so that a constant rate integrates exactly).
+ pure real(dp) function damage_growth(n_load, n_stored, multiplier, length, crack_speed, cs, &
+                                      vol, h, ndim)
   integer, intent(in) :: n_load, n_stored  !< flaws below the load; flaws stored
-  real(dp), intent(in) :: dcbrt, top       !< D^(1/3) and its cap
   integer, intent(in) :: multiplier, length, ndim
   real(dp), intent(in) :: crack_speed      !< C_g/c
   real(dp), intent(in) :: cs, vol, h       !< sound speed [cm/us], m/rho [cm^d], h [cm]
   real(dp) :: n, rs
   damage_growth = 0.0_dp
-  if (n_load <= 0 .or. n_stored <= 0 .or. dcbrt >= top) return
+  if (n_load <= 0 .or. n_stored <= 0) return
   n = real(n_load, dp)
   if (multiplier == damage_multiplier_fraction) n = n/n_stored
   select case (length)

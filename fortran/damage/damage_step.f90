@@ -37,7 +37,7 @@ contains
   type(run_controls), intent(in) :: ctl
   type(material_table), intent(in) :: mt
   real(dp), allocatable, intent(out) :: seff(:,:)   !< (6, n) deviator of the sums, or (6, 1)
-  real(dp) :: sv(6), load, mu, bulk, young, d, top
+  real(dp) :: sv(6), load, mu, bulk, young, d
   integer :: i, k, model, nst, ns
   logical :: scaled
 
@@ -45,7 +45,7 @@ contains
   scaled = ctl%damage_coupling == damage_coupling_deviator .and. ns == ps%n
   allocate(seff(6, merge(ps%n, 1, scaled)))
   !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
-  !$omp private(sv, load, mu, bulk, young, d, top, k, model, nst) shared(ps, ctl, mt, seff, ns, scaled)
+  !$omp private(sv, load, mu, bulk, young, d, k, model, nst) shared(ps, ctl, mt, seff, ns, scaled)
   !GCC$ novector
   do i = 1, ps%n
    k = ps%mat(i) + 1
@@ -68,10 +68,8 @@ contains
      if (young > 0.0_dp) load = ps%sigma1(i)/young
     endif
     ps%n_load(i) = flaws_below(ps%flaws(ps%flaws_start(i)+1:ps%flaws_start(i+1)), load)
-    top = damage_top(max(ps%n_active(i), ps%n_load(i)), nst)
-    ps%dcbrtdt(i) = damage_growth(ps%n_load(i), nst, ps%dcbrt(i), top, ctl%damage_multiplier, &
-                                  ctl%damage_length, ctl%crack_speed, ps%cs(i), &
-                                  ps%m(i)/ps%rho(i), ps%h(i), ctl%ndim)
+    ps%dcbrtdt(i) = damage_growth(ps%n_load(i), nst, ctl%damage_multiplier, ctl%damage_length, &
+                                  ctl%crack_speed, ps%cs(i), ps%m(i)/ps%rho(i), ps%h(i), ctl%ndim)
    endif
    d = ps%dcbrt(i)**3
    if (scaled) seff(:,i) = (1.0_dp - d)*sv

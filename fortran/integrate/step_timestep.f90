@@ -4,12 +4,13 @@
 !! reports which one limited it): hydrodynamics with the Courant limit h_i / vsig_i and the
 !! acceleration limit sqrt(h_i / |a_i|); dt = cfl min over votes and particles.  Damage limits
 !! the change of D^(1/3) in one step to damage_max_change: dt <= max_change / d(D^(1/3))/dt
-!! (not scaled by cfl; miluphcuda's limiter).  The check
+!! of the particles below their cap (not scaled by cfl; miluphcuda's limiter).  The check
 !! is the generated one of the declared fields (finite, positive) and the domain box.
 module step_timestep
  use sph_kinds, only: dp, min_parallel
  use sph_codes, only: vote_courant, vote_acceleration, vote_damage, check_domain
  use sph_state, only: particle_state, run_controls, state_check
+ use damage_point, only: damage_top
  implicit none
  private
  public :: timestep, first_bad
@@ -43,7 +44,10 @@ contains
   !$omp parallel do default(none) schedule(static) reduction(min:dtd) if(ps%n >= min_parallel) &
   !$omp shared(ctl, ps)
   do i = 1, ps%n
-   if (ps%dcbrtdt(i) > 0.0_dp) dtd = min(dtd, ctl%damage_max_change/ps%dcbrtdt(i))
+   if (ps%dcbrtdt(i) <= 0.0_dp) cycle
+   if (ps%dcbrt(i) >= damage_top(max(ps%n_active(i), ps%n_load(i)), &
+                                 int(ps%flaws_start(i+1) - ps%flaws_start(i)))) cycle
+   dtd = min(dtd, ctl%damage_max_change/ps%dcbrtdt(i))
   enddo
   !$omp end parallel do
   if (dtd < dt) then
