@@ -26,7 +26,7 @@ module damage_step
                          tension_factor, yield_factor
  implicit none
  private
- public :: damage_state, damage_shear, damage_predict, damage_correct
+ public :: damage_state, damage_shear, damage_predict, damage_correct, damaged_pressure
 
 contains
 
@@ -78,6 +78,22 @@ contains
   !$omp end parallel do
  end subroutine damage_state
 
+ !> The pressure the damaged material carries [Mbar]: the EOS pressure ps%p with the
+ !! coupling's factor on tension (for output at the end of a stepping call).
+ subroutine damaged_pressure(ps, ctl)
+  type(particle_state), intent(inout) :: ps
+  type(run_controls), intent(in) :: ctl
+  real(dp) :: d
+  integer :: i
+  !$omp parallel do default(none) schedule(static) private(d) if(ps%n >= min_parallel) &
+  !$omp shared(ps, ctl)
+  do i = 1, ps%n
+   d = ps%dcbrt(i)**3
+   if (d > 0.0_dp) ps%p(i) = ps%p(i)*tension_factor(ctl%damage_coupling, d, ps%p(i))
+  enddo
+  !$omp end parallel do
+ end subroutine damaged_pressure
+
  !> yield-shear coupling (phase 5): dS/dt -= D 2 mu dev(eps_dot), Hooke's law of eq. 12 with
  !! the shear modulus mu (1 - D) [Mbar/us].
  subroutine damage_shear(ps, mt, gradv)
@@ -122,8 +138,8 @@ contains
     call damaged_yield(ps, ctl, mt, i, ps%dcbrt(i), ps%s(:,i))
    endif
    top = kick_top(ps, mt, i, ps%n_active(i))
-   hdc(i) = max(ps%dcbrt(i), min(ps%dcbrt(i) + 0.5_dp*dt*ps%dcbrtdt(i), top))
-   ps%dcbrt(i) = max(hdc(i), min(hdc(i) + 0.5_dp*dt*ps%dcbrtdt(i), top))
+   hdc(i) = grown(ps%dcbrt(i), 0.5_dp*dt*ps%dcbrtdt(i), top, mt%damage_id(ps%mat(i) + 1))
+   ps%dcbrt(i) = grown(hdc(i), 0.5_dp*dt*ps%dcbrtdt(i), top, mt%damage_id(ps%mat(i) + 1))
   enddo
   !$omp end parallel do
  end subroutine damage_predict
@@ -144,11 +160,23 @@ contains
   do i = 1, ps%n
    ps%n_active(i) = max(ps%n_active(i), ps%n_load(i))
    top = kick_top(ps, mt, i, ps%n_active(i))
-   ps%dcbrt(i) = max(hdc(i), min(hdc(i) + 0.5_dp*dt*ps%dcbrtdt(i), top))
+   ps%dcbrt(i) = grown(hdc(i), 0.5_dp*dt*ps%dcbrtdt(i), top, mt%damage_id(ps%mat(i) + 1))
    if (cap_s) call damaged_yield(ps, ctl, mt, i, ps%dcbrt(i), ps%s(:,i))
   enddo
   !$omp end parallel do
  end subroutine damage_correct
+
+ !> D^(1/3) after a half kick of increment inc: raised by inc up to its cap, never lowered;
+ !! a min-pressure particle jumps to its cap (1 once it fails).
+ pure real(dp) function grown(dcbrt, inc, top, model)
+  real(dp), intent(in) :: dcbrt, inc, top
+  integer, intent(in) :: model
+  if (model == code_damage_min_pressure) then
+   grown = max(dcbrt, top)
+  else
+   grown = max(dcbrt, min(dcbrt + inc, top))
+  endif
+ end function grown
 
  !> The cap of particle i's D^(1/3) in a half kick: 1 for a failed min-pressure particle (and
  !! one failing at the last evaluation), the flaws' cap otherwise.

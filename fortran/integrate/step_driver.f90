@@ -12,6 +12,7 @@ module step_driver
  use step_leapfrog, only: kick_drift, kick, half_step
  use step_timestep, only: timestep, first_bad
  use sph_smoothing, only: conservative_smoothing
+ use damage_step, only: damaged_pressure
  implicit none
  private
  public :: advance, step_derivatives_and_dt
@@ -88,6 +89,7 @@ contains
    endif
   enddo
   call pressure_and_speed(ps, ctl, mt)
+  if (ctl%has_damage) call damaged_pressure(ps, ctl)   ! the pressure the material carries
   builds = nl%builds
  end subroutine advance
 

@@ -220,3 +220,51 @@ def test_auto_choices_that_disagree_need_an_explicit_one():
 def test_strain_models_need_strength():
     with pytest.raises(DeckError, match="needs a Young's modulus"):
         bar(model="benz-asphaug", constants="weibull_k = 4e29 1/cm^3  weibull_m = 9")
+
+
+def _with_threads(n, func, *args):
+    previous = core.threads()
+    core.set_threads(n)
+    try:
+        return func(*args)
+    finally:
+        core.set_threads(previous)
+
+
+def _fractured_bar(stop):
+    """A 2000-particle bar stretched by 2.5 % (parallel loops) advanced into fracture."""
+    sim = bar(rho=0.975 * RHO0, dx=0.001)
+    sim.advance_to(stop)
+    return sim.state
+
+
+def test_fracture_is_bitwise_independent_of_threads():
+    """Damage growth, the pair cuts of fully damaged particles and the release they cause are
+    bitwise the same with 1 and 2 threads (every array, the ragged flaws included)."""
+    one, two = _with_threads(1, _fractured_bar, 0.06), _with_threads(2, _fractured_bar, 0.06)
+    assert one.n >= 2000 and one.step == two.step
+    assert np.sum(one.dcbrt == 1.0) > 100, "the bar should be fractured"
+    assert_states_equal(one, two)
+
+
+def test_restart_in_the_middle_of_fracture_continues_bitwise(tmp_path):
+    """The fractured bar checkpointed at 0.02 us (damage growing, some particles cut) and
+    restarted ends bitwise equal to the uninterrupted run at 0.06 us; the restart file carries
+    the flaws (ragged), the damage and the active flaws."""
+    from sphinxpy.io import restart
+    text = BAR.format(rho=0.975 * RHO0, model="sphsf", constants=SPHSF, strength="none",
+                      options="", dx=0.002).replace("stop = 0.2 us", "stop = 0.06 us")
+    text += "output every = 0.02 us  restart_every = 0.02 us\n"
+    full = Simulation(parse_deck_text(text, filename="bar-restart.deck"))
+    full.run(tmp_path / "full", progress=False)
+    checkpoint = sorted((tmp_path / "full").glob("restart_*.h5"))[0]
+    data = restart.read_restart(checkpoint)
+    assert data.time == pytest.approx(0.02)
+    assert {"flaws_start", "flaws", "dcbrt", "dcbrtdt", "n_active", "bonds"} <= set(data.arrays)
+    mid = data.arrays["dcbrt"]
+    assert np.any(mid == 1.0) and np.any((mid > 0) & (mid < 1)), "checkpoint not mid-fracture"
+    resumed = Simulation(parse_deck_text(text, filename="bar-restart.deck"))
+    restart.restore(resumed, data)
+    resumed.run(tmp_path / "resumed", progress=False, resume=True)
+    assert resumed.state.step == full.state.step
+    assert_states_equal(full.state, resumed.state, "differs after the restart")
