@@ -167,6 +167,7 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used)
  use neigh_cells, only: build_neighbours
  use sph_mls, only: mls_kinematics, mls_shape_sums, basis_size
  use bnd_ghosts, only: ghost_list
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ndim, order
  double precision, intent(in) :: x(3,n), v(3,n), h(n)
@@ -178,6 +179,7 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used)
  integer, allocatable :: nlist(:), counts(:), flag(:)
  double precision, allocatable :: rho(:), mass(:), drhodt(:), divv(:), curlv(:), coef(:,:,:)
  integer :: mb
+ type(pair_rule) :: no_cuts
  type(ghost_list) :: no_ghosts
  mb = basis_size(ndim, order)
  allocate(nstart(n+1), counts(n), rho(n), mass(n), drhodt(n), divv(n), curlv(n), coef(0:3,mb,n))
@@ -187,7 +189,7 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used)
  allocate(flag(n))
  flag = 1
  call mls_kinematics(n, ndim, order, mb, n, x, v, h, mass, nstart, nlist, no_ghosts, flag, .false., .true., rho, drhodt, &
-                     divv, curlv, counts, gradv, coef, used)
+                     divv, curlv, counts, gradv, coef, used, no_cuts)
  call mls_shape_sums(n, ndim, mb, x, h, nstart, nlist, coef, phisum, gphisum)
 end subroutine mls_gradient
 
@@ -211,6 +213,7 @@ subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v
  use neigh_cells, only: build_neighbours
  use sph_smoothing, only: conservative_smoothing
  use bnd_ghosts, only: ghost_list
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ns, ndim
  double precision, intent(in) :: alpha
@@ -222,10 +225,12 @@ subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v
  !f2py integer, intent(hide), depend(s) :: ns = shape(s,1)
  integer(i8), allocatable :: nstart(:)
  integer, allocatable :: nlist(:), counts(:)
+ type(pair_rule) :: no_cuts
  type(ghost_list) :: no_ghosts
  allocate(nstart(n+1), counts(n))
  call build_neighbours(n, ndim, x, h, 1d0, nstart, nlist, counts)
- call conservative_smoothing(n, ndim, ns, alpha, x, m, rho, h, mat, nstart, nlist, no_ghosts, v, e, s)
+ call conservative_smoothing(n, ndim, ns, alpha, x, m, rho, h, mat, nstart, nlist, no_ghosts, v, e, s, &
+                             no_cuts)
 end subroutine conservative_smoothing_point
 
 !> OpenMP threads the core will use (1 when built without OpenMP).

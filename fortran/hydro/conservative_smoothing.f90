@@ -16,7 +16,8 @@
 !!   D_i = (m_i/rho_i) W(0, h_i) + sum_j (2 m_j/(rho_i + rho_j)) W(r_ij, h_ij),
 !! h_ij = (h_i + h_j)/2, over neighbours of the same material only (the fields
 !! of different materials are not averaged: a fluid keeps S = 0, and e is not
-!! carried across an EOS boundary).  Inside a uniform body D_i = D_j and this is
+!! carried across an EOS boundary), nor across a crack (pairs with a fully damaged
+!! particle or a broken bond, damage_pairs).  Inside a uniform body D_i = D_j and this is
 !! the published form; everywhere sum_j C_ij <= alpha m_i, so with 0 <= alpha <= 1
 !! each new f_i is a convex combination of old values (no new extrema, a uniform
 !! field is unchanged exactly).  C_ij = C_ji bitwise, so sum_i m_i v_i and
@@ -44,6 +45,7 @@ module sph_smoothing
  use sph_kinds, only: dp, i8, min_parallel
  use kernel_cubic, only: kernel_norm, shape_f, h_power
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns, ghost_int_columns
+ use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
  public :: conservative_smoothing
@@ -54,7 +56,7 @@ contains
 
  !> Smooth v [cm/us], e [cm^2/us^2] and (ns = n) S [Mbar] toward their kernel averages (see header).
  subroutine conservative_smoothing(n, ndim, ns, alpha, x, m, rho, h, mat, nstart, nlist, gl, v, &
-                                   e, s)
+                                   e, s, rule)
   integer, intent(in) :: n, ndim, ns   !< ns = n with deviatoric stress, else 1 (unused)
   real(dp), intent(in) :: alpha        !< smoothing coefficient [1], 0 < alpha <= 1
   real(dp), intent(in) :: x(3,n), m(n), rho(n), h(n)
@@ -63,6 +65,7 @@ contains
   integer, intent(in) :: nlist(*)
   type(ghost_list), intent(in) :: gl   !< ghosts: neighbours n+1 .. n+gl%n
   real(dp), intent(inout) :: v(3,n), e(n), s(6,ns)
+  type(pair_rule), intent(in) :: rule  !< pairs not smoothed: across a crack
   real(dp), allocatable :: dinv(:), g(:), hot(:,:), vn(:,:), en(:), sn(:,:), se(:,:)
   integer, allocatable :: mate(:)
   real(dp) :: sigma, cij, dvi(3), dei, heat, dsi(6), vij(3), dx(3), hinv, hs, rs, t, di
@@ -97,13 +100,14 @@ contains
   call ghost_columns(gl, n, hot, [k_x], [k_v])
   !$omp parallel do default(none) schedule(static) private(j,k,dx,hinv,hs,rs,t,di) if(n >= min_parallel) &
   !$omp shared(dinv, g, h, hot, m, mat, n, ndim, nstart, rho, sigma, x) &
-  !$omp shared(mate)
+  !$omp shared(mate, rule)
   do i = 1, n
    di = m(i)/rho(i)*sigma*h_power(1.0_dp/h(i), ndim)*shape_f(0.0_dp)
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     g(k) = 0.0_dp
     if (mate(j) /= mat(i)) cycle
+    if (pair_cut(rule, i, j, -1.0_dp)) cycle        ! (as if in tension: cut by any separation)
     ! from operands that are the same bits for (j,i), with one division:
     ! t = 1/((h_i + h_j)(rho_i + rho_j)), 1/h_ij = 2 (rho_i + rho_j) t
     dx = x(:,i) - hot(k_x:k_x+2,j)

@@ -34,6 +34,7 @@ module sph_mls
  use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
  use sph_kinematics, only: velocity_rates
  use bnd_ghosts, only: ghost_list, ghost_columns
+ use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
  public :: basis_size, mls_kinematics, mls_shape_gradient, mls_shape_sums, mls_ghost_coefficients
@@ -172,7 +173,8 @@ contains
  !! particles with flag = 1 are treated (the others keep what sph_kinematics gave them);
  !! summation density needs every particle flagged.
  subroutine mls_kinematics(n, ndim, order, mb, ng, x, v, h, m, nstart, nlist, gl, flag, &
-                           summation, rates, rho, drhodt, divv, curlv, nneigh, gradv, coef, used)
+                           summation, rates, rho, drhodt, divv, curlv, nneigh, gradv, coef, used, &
+                           rule)
   integer, intent(in) :: n, ndim, order, mb   !< requested basis order and its size
   integer, intent(in) :: ng                   !< ng = n: store L_i in gradv (strength), else 1
   logical, intent(in) :: rates                !< also form L_i, div v, drho/dt, |curl v|
@@ -188,6 +190,7 @@ contains
   real(dp), intent(inout) :: gradv(3,3,ng)    !< L_i = dv^a/dx^b [1/us] (ng = n)
   real(dp), intent(inout) :: coef(0:3,mb,n)   !< gamma_i, grad gamma_i [1, 1/cm]
   integer, intent(inout) :: used(n)           !< basis order used per particle
+  type(pair_rule), intent(in) :: rule         !< pairs cut by damage or broken bonds
   real(dp) :: sigma, dx(3), xi(3), p(max_basis), amat(max_basis,max_basis), &
               damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), r2, hij, w, gw(3), w0, wsum
   real(dp), allocatable :: hot(:,:)
@@ -205,7 +208,7 @@ contains
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum) &
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, m, mb, n, ndim, ng, nneigh, nstart) &
-  !$omp shared(order, rates, rho, sigma, summation, used, v, x)
+  !$omp shared(order, rates, rho, sigma, summation, used, v, x, rule)
   do i = 1, n
    if (flag(i) /= 1) cycle
    ! Moment matrix A_i (eq. 27) and its gradient; the self term is W(0) e_1 e_1^T.
@@ -219,6 +222,7 @@ contains
     j = nlist(k)
     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
     if (r2 >= 4.0_dp*hij*hij) cycle
+    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
     call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
     nn = nn + 1
     wsum = wsum + hot(8,j)*w
@@ -247,6 +251,7 @@ contains
     j = nlist(k)
     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
     if (r2 >= 4.0_dp*hij*hij) cycle
+    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
     call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
     gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), -dx/h(i), w, gw)
     dv = hot(4:6,j) - v(:,i)

@@ -91,10 +91,10 @@ contains
    call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, ps%m, nl%start, nl%list, gl, &
                    summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat, rule)
   order_used = -1
-  if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, ps%h, &
+  if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, hpair, &
                                    ps%m, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
                                    .not. fused, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, &
-                                   gradv, coef, order_used)
+                                   gradv, coef, order_used, rule)
   if (any_mls .and. ctl%has_mls) ps%mls_order = order_used
   ! 3 per particle: EOS, damage, then the artificial stress R_i (epsilon > 0 only)
   call pressure_and_speed(ps, ctl, mt)

@@ -13,6 +13,7 @@ module step_driver
  use step_timestep, only: timestep, first_bad
  use sph_smoothing, only: conservative_smoothing
  use damage_step, only: damaged_pressure
+ use damage_pairs, only: pair_rule, pair_rule_setup
  implicit none
  private
  public :: advance, step_derivatives_and_dt
@@ -48,6 +49,8 @@ contains
   type(neighbour_list) :: nl
   type(ghost_list) :: gl
   type(half_step) :: hs
+  type(pair_rule) :: rule
+  real(dp), allocatable :: heff(:)
   real(dp) :: dtu
   logical :: last
 
@@ -71,10 +74,12 @@ contains
    call kick_drift(ps, ctl, mt, dtu, hs)
    call derivatives(ps, ctl, mt, nl, gl)
    call kick(ps, ctl, mt, dtu, hs)
-   if (ctl%smoothing_alpha > 0.0_dp) &
+   if (ctl%smoothing_alpha > 0.0_dp) then
+    call pair_rule_setup(ps, ctl, mt, gl, rule, heff)     ! not across cracks
     call conservative_smoothing(ps%n, ctl%ndim, size(ps%s, 2), ctl%smoothing_alpha, ps%x, &
                                 ps%m, ps%rho, ps%h, ps%mat, nl%start, nl%list, gl, ps%v, &
-                                ps%e, ps%s)
+                                ps%e, ps%s, rule)
+   endif
    t = merge(t_end, t + dtu, last)
    nsteps = nsteps + 1
    call timestep(ps, ctl, dt, limiter)

@@ -1,0 +1,237 @@
+"""1D spall with every damage model: decks/spall_1d*.deck (a 0.2 cm steel flyer at 300 m/s onto
+a 0.4 cm target, the issue's case) and a triangular pulse for the spall strength.
+
+* Plane: the spall plane opens where wave interaction puts the target in tension beyond the
+  model's thresholds first -- the particle the model would fail first under the tension history
+  of the same deck without fracture (the release waves meet near the middle of the target) --
+  within two particle spacings, and nowhere else (one opening in the final state).
+* Pull-back: the free-surface velocity falls after its plateau and rises again (the spall
+  signal); rho0 c0 Delta u / 2 is reported against the tension at which the model failed.
+* Strength: the pull-back method needs a tension pulse the resolution follows.  A flyer's
+  release is a step, and the pulse that crosses the plane before it opens is as short as the
+  damage takes to grow (a few particle spacings at any resolution), so its peak erodes on the
+  way to the free surface (about 35 % at 0.2 cm, measured here; printed).  A triangular pulse
+  (a ramped release, as explosive loading or a thin flyer's rarefaction gives) is followed:
+  there rho0 c0 Delta u / 2 converges to the threshold of the minimum-pressure model and is
+  within 15 % of it at dx = 0.001 cm.
+* Convergence: the plane's position at dx, dx/2, dx/4 (minimum pressure, whose threshold does
+  not depend on the particles, without strength).
+"""
+
+import numpy as np
+import pytest
+
+from sphinxpy import probes
+from sphinxpy.deck import parse_deck_text
+from sphinxpy.materials import MaterialTable
+from sphinxpy.physics import damage_reference as dr
+from sphinxpy.physics.flaws import FlawSet
+from sphinxpy.run import Simulation
+
+from helpers import DECKS
+
+RHO0, C0 = 7.83, 0.4578        # steel4340: g/cm^3, bulk sound speed [cm/us]
+SHEAR = 0.818                  # steel4340 shear modulus [Mbar]
+DX = 0.002                     # cm, the decks' spacing
+MODELS = ["spall_1d", "spall_1d_benz_asphaug", "spall_1d_grady_kipp", "spall_1d_cagnoux_glenn",
+          "spall_1d_min_pressure", "spall_1d_bonds"]
+EVERY = 0.002                  # us between samples
+
+
+def deck_text(name, *changes):
+    text = (DECKS / f"{name}.deck").read_text()
+    for old, new in changes:
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+def run(text, stop, sample=None):
+    """A started simulation advanced to ``stop`` [us] in steps of EVERY, calling
+    ``sample(sim)`` after each; returns the simulation, the initial positions [cm], the sample
+    times [us] and the free-surface velocity [m/s] (the particles keep their order)."""
+    sim = Simulation(parse_deck_text(text, filename="spall.deck"))
+    sim.start()
+    x0 = sim.state.x[:, 0].copy()
+    surface = int(np.argmax(sim.state.x[:, 0]))
+    times = np.arange(EVERY, stop + 1e-9, EVERY)
+    velocity = np.empty(times.size)
+    for k, t in enumerate(times):
+        sim.advance_to(t)
+        velocity[k] = sim.state.v[surface, 0] * 1e4
+        if sample is not None:
+            sample(sim)
+    return sim, x0, times, velocity
+
+
+def pullback(times, u):
+    """(plateau, first minimum after it) [m/s] of a free-surface velocity history."""
+    top = np.maximum.accumulate(u)
+    arrived = np.flatnonzero(u > 0.5 * u.max())[0]
+    drop = arrived + np.flatnonzero(u[arrived:] < top[arrived:] - 0.03 * u.max())[0]
+    k = drop
+    while k + 1 < u.size and u[k + 1] <= u[k]:
+        k += 1
+    return top[drop], u[k], k
+
+
+def openings(st, x0, dx):
+    """Initial positions [cm] of the openings in the final state: gaps wider than 2 dx, those
+    closer than 6 dx (two kernel supports, in x0) one opening, placed at their mean."""
+    order = np.argsort(st.x[:, 0])
+    gaps = np.flatnonzero(np.diff(st.x[order, 0]) > 2.0 * dx)
+    mids = 0.5 * (x0[order][gaps] + x0[order][gaps + 1])
+    groups = np.split(mids, np.flatnonzero(np.diff(mids) > 6.0 * dx) + 1) if mids.size else []
+    return [float(g.mean()) for g in groups]
+
+
+def young(st):
+    """Local Young's modulus [Mbar] of the epp steel (the strain load sigma_1/E)."""
+    bulk = st.rho * st.cs ** 2 - 4.0 * SHEAR / 3.0
+    return 9.0 * bulk * SHEAR / (3.0 * bulk + SHEAR)
+
+
+#: The decks' fixed thresholds [Mbar]: p_min and the bond strength (3.5 GPa).
+FIXED = {"spall_1d_min_pressure": 0.035, "spall_1d_bonds": 0.035}
+#: The flaw models' published choices: (strain activation, multiplier, R_s, coupling acts on
+#: the tension before D = 1).
+FLAWS = {"spall_1d": (False, "count", "volume", False),
+         "spall_1d_benz_asphaug": (True, "count", "volume", True),
+         "spall_1d_grady_kipp": (True, "fraction", "support", True),
+         "spall_1d_cagnoux_glenn": (False, "count", "volume", False)}
+
+
+def predicted_plane(name, initial):
+    """x0 [cm] of the particle(s) that the model fails first under the tension history of the
+    deck without fracture, and that time [us]: the first to reach D = 1 by eq. 21 integrated
+    with its own flaws (sphinxpy/physics/damage_reference.py) for the models whose coupling
+    leaves the tension alone before D = 1 (sphsf, cagnoux-glenn: yield); the first to
+    activate a flaw for those whose (1 - D) relieves it from then on, so that the undamaged
+    history no longer holds (benz-asphaug, grady-kipp); the first whose -P exceeds p_min or
+    sigma_1 the bond strength for the others."""
+    flaws = FlawSet(initial.flaws_start, initial.flaws, initial.n_flaws, "Mbar")
+    kept = np.diff(initial.flaws_start)
+    text = deck_text(name)
+    line = next(ln for ln in text.splitlines() if ln.startswith("material"))
+    text = text.replace(line, line[:line.index("damage =")] + "damage = min-pressure  "
+                        "p_min = 1e5 kbar")       # never fails; sigma_1 still formed
+    first = np.full(initial.n, np.inf)
+    dcbrt = np.zeros(initial.n)
+
+    def sample(sim):
+        st = sim.state
+        if name == "spall_1d_min_pressure":
+            failed = -st.p > FIXED[name]
+        elif name == "spall_1d_bonds":
+            failed = st.sigma1 > FIXED[name]
+        else:
+            strain, multiplier, length, acts = FLAWS[name]
+            load = st.sigma1 / young(st) if strain else st.sigma1
+            active = dr.active_flaws(flaws, load)
+            if acts:
+                first[(active > 0) & np.isinf(first)] = st.t
+                return
+            r_s = 2.0 * st.h if length == "support" else st.m / st.rho
+            rate = dr.damage_rate(active, kept, dr.crack_speed(st.cs), r_s, multiplier)
+            top = np.cbrt(dr.damage_cap(active, kept))
+            dcbrt[:] = np.maximum(dcbrt, np.minimum(dcbrt + EVERY * rate, top))
+            failed = dcbrt >= 1.0
+        first[failed & np.isinf(first)] = st.t
+
+    _, x0, _, _ = run(text, 1.6, sample)
+    t = first.min()
+    return float(np.mean(x0[first == t])), t
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", MODELS)
+def test_spall_plane_opens_where_wave_interaction_predicts(name):
+    """One opening, within 2 dx of the predicted plane; the free surface shows the pull-back
+    and the spall signal.  Measured (dx = 0.002 cm): the planes open at 0.19-0.21 cm, the
+    prediction of the undamaged run at 0.197-0.201 cm; rho0 c0 Delta u / 2 = 2.2-2.6 GPa
+    against failure tensions of 3-4 GPa (the short pulse's erosion, see the module doc)."""
+    initial = Simulation(parse_deck_text(deck_text(name), filename="spall.deck")).state
+    sim, x0, times, u = run(deck_text(name), 3.0)
+    st = sim.state
+    opened = openings(st, x0, DX)
+    plane, t_first = predicted_plane(name, initial)
+    top, low, k = pullback(times, u)
+    rise = u[k:].max() - low
+    sigma_fs = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    print(f"{name}: openings at x0 = {np.round(opened, 4)} cm, predicted {plane:.4f} cm "
+          f"(failing first at {t_first:.3f} us); free surface {top:.1f} -> {low:.1f} m/s, "
+          f"spall signal +{rise:.1f} m/s; rho0 c0 du/2 = {sigma_fs * 100:.2f} GPa")
+    assert len(opened) == 1, f"{len(opened)} openings {opened} (expected one)"
+    assert abs(opened[0] - plane) <= 2 * DX, \
+        f"plane at {opened[0]:.4f} cm, predicted {plane:.4f} cm (tol 2 dx = {2 * DX} cm)"
+    assert top - low > 0.2 * top and rise > 0.1 * top, "no pull-back and spall signal"
+
+
+def triangular_pulse(dx, model="damage = min-pressure  p_min = 30 kbar", amplitude=0.06,
+                     length=0.2, steps=20):
+    """A deck of a right-going triangular compression pulse (front amplitude [Mbar], linear
+    tail over length [cm], as a staircase of simple-wave states u = p/(rho0 c0)) in a hydro
+    steel target whose free surface is 0.3 cm ahead of the front."""
+    head = (f"title triangular pulse\ngeometry 1d\ntime stop = 1.6 us  cfl = 0.3\n"
+            f"hydro density = continuity  smoothing = rate\nviscosity alpha = 1.0  beta = 2.0\n"
+            f"resolution dx = {dx} cm  h_over_dx = 1.5\n"
+            f"material steel  preset = steel4340  eos = gruneisen  strength = none  {model}\n")
+    mats = MaterialTable.from_deck(parse_deck_text(
+        head + "body box material = steel lower = 0 upper = 1 density = 7.83 energy = 0\n",
+        filename="t.deck"))
+    bodies = ["body box material = steel lower = -0.1 cm upper = 0 density = 7.83 energy = 0"]
+    for k in range(steps):
+        p = amplitude * (k + 0.5) / steps
+        rho = RHO0 * (1.0 + p / (RHO0 * C0 ** 2))
+        for _ in range(30):                 # Newton on P(rho, 0) = p
+            pk, ck = probes.eos(mats, np.array([0]), np.array([rho]), np.array([0.0]))
+            rho -= (pk[0] - p) / ck[0] ** 2
+        bodies.append(f"body box material = steel lower = {k * length / steps} cm upper = "
+                      f"{(k + 1) * length / steps} cm density = {float(rho)!r} g/cc energy = 0 "
+                      f"velocity = {float(p / (RHO0 * C0) * 1e4)!r} m/s")
+    bodies.append(f"body box material = steel lower = {length} cm upper = 0.5 cm "
+                  "density = 7.83 energy = 0")
+    return head + "\n".join(bodies) + "\n"
+
+
+@pytest.mark.slow
+def test_spall_strength_from_the_pullback_of_a_triangular_pulse():
+    """Minimum pressure (p_min = 3 GPa), triangular pulse: rho0 c0 Delta u / 2 within 15 % of
+    p_min at dx = 0.001 cm and closer than at dx = 0.002 cm.  Measured: 2.46 GPa (-18 %) at
+    0.002 cm, 2.65 GPa (-12 %) at 0.001 cm (first order: 2.84 GPa extrapolated)."""
+    errors = []
+    for dx in (0.002, 0.001):
+        _, _, times, u = run(triangular_pulse(dx), 1.6)
+        top, low, _ = pullback(times, u)
+        sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+        errors.append(sigma / 0.03 - 1.0)
+        print(f"dx = {dx} cm: free surface {top:.1f} -> {low:.1f} m/s, rho0 c0 du/2 = "
+              f"{sigma * 100:.2f} GPa against p_min = 3 GPa ({errors[-1]:+.1%})")
+    assert abs(errors[1]) < 0.15, f"spall strength off by {errors[1]:+.1%} (tol 15 %)"
+    assert abs(errors[1]) < abs(errors[0]), "the pull-back does not converge"
+
+
+@pytest.mark.slow
+def test_spall_plane_converges_with_resolution():
+    """decks/spall_1d_min_pressure.deck without strength (one wave speed; the release waves
+    meet in the middle of the target) at dx, dx/2, dx/4: the first particles to fail are
+    centred ever closer to one position.  Measured: 0.1990, 0.2005, 0.20025 cm (changes
+    1.5e-3, 2.5e-4 cm; dx/8 gives 0.20047).  With strength the elastic release fronts sharpen
+    with the resolution and the plane drifts (0.199, 0.1985, 0.1961 cm): that case needs
+    finer spacings to converge."""
+    planes = []
+    for dx in (DX, DX / 2, DX / 4):
+        text = deck_text("spall_1d_min_pressure", ("dx = 0.002 cm", f"dx = {dx} cm"),
+                         ("stop = 3.0 us", "stop = 1.4 us"), ("strength = epp", "strength = none"))
+        first = []
+
+        def sample(sim):
+            if not first and np.any(sim.state.dcbrt >= 1.0):
+                first.append(np.flatnonzero(sim.state.dcbrt >= 1.0))
+
+        _, x0, _, _ = run(text, 1.4, sample)
+        planes.append(float(x0[first[0]].mean()))
+    steps = np.abs(np.diff(planes))
+    print(f"first failures at dx, dx/2, dx/4 centred at {np.round(planes, 5)} cm; "
+          f"changes {np.round(steps, 5)} cm")
+    assert steps[1] < steps[0] and steps[1] < DX / 4, f"no convergence: {planes}"
