@@ -93,6 +93,9 @@ class Particles:
         The file read.
     has_damage, has_ids : bool
         Whether the file holds a ``damage`` / ``id`` array.
+    broken : ndarray of int64, shape (k, 2), or None
+        Particle-id pairs of the broken bonds a restart file holds (the damage package's
+        ``bonds``), None when it holds none.
     """
 
     x: np.ndarray
@@ -108,6 +111,7 @@ class Particles:
     source: Path = Path("<memory>")
     has_damage: bool = False
     has_ids: bool = False
+    broken: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -290,13 +294,22 @@ def _read_restart(path: Path) -> Particles:
             group = f["particles"]
             arrays = {name: group[name][()] for name in _RESTART_FIELDS}
             arrays.update({name: group[name][()] for name in ("damage", "id") if name in group})
+            if "damage" not in arrays and "dcbrt" in group:     # the damage package's D^(1/3)
+                arrays["damage"] = group["dcbrt"][()] ** 3
+            broken = None
+            if "bonds" in group and group["bonds"].size:
+                from sphinxpy.physics.damage import broken_pairs
+                broken = broken_pairs(arrays.get("id", np.arange(arrays["m"].shape[0])),
+                                      group["bonds_start"][()], group["bonds"][()])
             names = ([str(s) for s in f["materials/names"].asstr()[()]]
                      if "materials/names" in f else [])
             time, ndim = float(f.attrs["time"]), int(f.attrs["ndim"])
         except (KeyError, OSError, ValueError, TypeError) as exc:
             raise ValueError(f"'{path}' is damaged or lacks particle arrays "
                              f"({type(exc).__name__}: {exc})") from None
-    return _particles(path, arrays, time, ndim, names)
+    particles = _particles(path, arrays, time, ndim, names)
+    particles.broken = broken
+    return particles
 
 
 # ---------------------------------------------------------------- partition

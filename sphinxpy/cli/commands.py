@@ -1,4 +1,5 @@
-"""The ``sphinxpy`` command line: run, restart, check, info, plot, write-deck, fragments.
+"""The ``sphinxpy`` command line: run, restart, check, info, plot, write-deck, fragments,
+ensemble.
 
 User mistakes (a bad deck, a missing file, an output folder that would be
 overwritten, an unusable restart file) print one clear message and exit with
@@ -246,6 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from sphinxpy.cli.fragments import add_parser as add_fragments_parser
     add_fragments_parser(sub)
+    from sphinxpy.cli.ensemble import add_parser as add_ensemble_parser
+    add_ensemble_parser(sub)
     return parser
 
 

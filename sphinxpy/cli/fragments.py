@@ -42,7 +42,8 @@ def add_parser(sub) -> None:
                    help="particles of damage at or above this are dust "
                         f"(default {DEFAULT_DAMAGE_THRESHOLD:g})")
     p.add_argument("--broken", metavar="FILE",
-                   help="broken bonds: a text file of particle-id pairs, two integers a line")
+                   help="broken bonds: a text file of particle-id pairs, two integers a line "
+                        "(default: those of a restart file)")
     p.add_argument("--csv", metavar="FILE", help="also write the table to this CSV file")
     p.add_argument("--png", metavar="FILE",
                    help="picture of the cumulative mass distribution "
@@ -61,6 +62,8 @@ def cmd_fragments(args) -> int:
     broken = read_broken_pairs(Path(args.broken)) if args.broken else None
     try:
         particles = read_particles(source)
+        if broken is None:
+            broken = particles.broken          # a restart file's own broken bonds
         frags = find_fragments(particles, args.link, args.damage_threshold, broken)
     except ValueError as exc:
         raise UsageError(str(exc)) from None

@@ -213,6 +213,25 @@ def broken_bonds(state) -> np.ndarray:
     return np.bincount(owner, weights=state.bonds & 1, minlength=state.n).astype(np.int64)
 
 
+def broken_pairs(ids, bonds_start, bonds) -> np.ndarray:
+    """Particle-id pairs (k, 2) of the broken bonds between particles (each once, the smaller
+    id first; bonds to ghost images left out), as sphinxpy.analysis.fragments reads them.
+
+    Parameters
+    ----------
+    ids : ndarray (n,) of int64
+        Particle ids.
+    bonds_start, bonds : ndarray of int64
+        The ragged bond entries of the particles (field ``bonds``).
+    """
+    owner = np.repeat(np.asarray(ids, dtype=np.int64), np.diff(bonds_start))
+    bonds = np.asarray(bonds, dtype=np.int64)
+    key = bonds // 2
+    partner, image = key // 8, key % 8
+    pick = ((bonds & 1) == 1) & (image == 0) & (owner < partner)
+    return np.column_stack((owner[pick], partner[pick]))
+
+
 def _outputs(state, materials):
     fields = {"damage": state.dcbrt ** 3}
     if materials.uses("damage", "bonds"):
@@ -270,4 +289,4 @@ PACKAGE = Package(
 )
 
 __all__ = ["PACKAGE", "FAMILY", "DAMAGE", "MODELS", "OPTIONS", "PUBLISHED", "CODES",
-           "has_damage", "resolved", "broken_bonds"]
+           "has_damage", "resolved", "broken_bonds", "broken_pairs"]

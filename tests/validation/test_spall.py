@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from sphinxpy import probes
+from sphinxpy.analysis.spall import pullback
 from sphinxpy.deck import parse_deck_text
 from sphinxpy.materials import MaterialTable
 from sphinxpy.physics import damage_reference as dr
@@ -62,17 +63,6 @@ def run(text, stop, sample=None):
         if sample is not None:
             sample(sim)
     return sim, x0, times, velocity
-
-
-def pullback(times, u):
-    """(plateau, first minimum after it) [m/s] of a free-surface velocity history."""
-    top = np.maximum.accumulate(u)
-    arrived = np.flatnonzero(u > 0.5 * u.max())[0]
-    drop = arrived + np.flatnonzero(u[arrived:] < top[arrived:] - 0.03 * u.max())[0]
-    k = drop
-    while k + 1 < u.size and u[k + 1] <= u[k]:
-        k += 1
-    return top[drop], u[k], k
 
 
 def openings(st, x0, dx):
@@ -155,7 +145,8 @@ def test_spall_plane_opens_where_wave_interaction_predicts(name):
     st = sim.state
     opened = openings(st, x0, DX)
     plane, t_first = predicted_plane(name, initial)
-    top, low, k = pullback(times, u)
+    top, low, t_low = pullback(times, u)
+    k = int(np.searchsorted(times, t_low))
     rise = u[k:].max() - low
     sigma_fs = 0.5 * RHO0 * C0 * (top - low) * 1e-4
     print(f"{name}: openings at x0 = {np.round(opened, 4)} cm, predicted {plane:.4f} cm "
