@@ -17,6 +17,8 @@ module step_driver
  use step_leapfrog, only: kick_drift, kick, half_step
  use step_timestep, only: timestep, first_bad
  use sph_smoothing, only: conservative_smoothing
+ use damage_step, only: damaged_pressure
+ use damage_pairs, only: pair_rule, pair_rule_setup
  implicit none
  private
  public :: advance, step_derivatives_and_dt
@@ -93,6 +95,8 @@ contains
   integer, intent(in) :: max_steps
   integer, intent(out) :: nsteps, status, bad, check, limiter, builds
   type(half_step) :: hs
+  type(pair_rule) :: rule
+  real(dp), allocatable :: heff(:)
   real(dp) :: dtu
   logical :: last
   integer :: builds0
@@ -118,10 +122,12 @@ contains
    call kick_drift(ps, ctl, mt, dtu, hs)
    call derivatives(ps, ctl, mt, kept%nl, kept%gl)
    call kick(ps, ctl, mt, dtu, hs)
-   if (ctl%smoothing_alpha > 0.0_dp) &
+   if (ctl%smoothing_alpha > 0.0_dp) then
+    call pair_rule_setup(ps, ctl, mt, kept%gl, rule, heff)     ! not across cracks
     call conservative_smoothing(ps%n, ctl%ndim, size(ps%s, 2), ctl%smoothing_alpha, ps%x, &
                                 ps%m, ps%rho, ps%h, ps%mat, kept%nl%start, kept%nl%list, kept%gl, ps%v, &
-                                ps%e, ps%s)
+                                ps%e, ps%s, rule)
+   endif
    t = merge(t_end, t + dtu, last)
    nsteps = nsteps + 1
    call timestep(ps, ctl, dt, limiter, bad, check)
@@ -135,6 +141,7 @@ contains
    endif
   enddo
   call pressure_and_speed(ps, ctl, mt)
+  if (ctl%has_damage) call damaged_pressure(ps, ctl)   ! the pressure the material carries
   call keep(ps, ctl)
   builds = kept%nl%builds - builds0
  end subroutine advance

@@ -20,6 +20,7 @@ module step_leapfrog
  use sph_state, only: particle_state, run_controls, material_table, kick_pair, n_kicks, &
                       kick_v, bind_kicks
  use strength, only: plastic_update
+ use damage_step, only: damage_predict, damage_correct
  implicit none
  private
  public :: kick_drift, kick, half_step
@@ -29,6 +30,7 @@ module step_leapfrog
   type(kick_pair) :: kicks(n_kicks)
   real(dp), allocatable :: value(:,:,:)          !< (width, n, pair): v^{n+1/2}, e^{n+1/2}, ...
   real(dp), allocatable :: s(:,:), eps_p(:), w_p(:)   !< strength: S, eps_p, W_p at n+1/2
+  real(dp), allocatable :: dcbrt(:)              !< damage: D^(1/3) at n+1/2
  end type half_step
 
 contains
@@ -43,7 +45,7 @@ contains
   call bind_kicks(ps, ctl, hs%kicks)
   allocate(hs%value(3, ps%n, n_kicks))
   ns = size(ps%s, 2)
-  allocate(hs%s(6,ns), hs%eps_p(ns), hs%w_p(ns))
+  allocate(hs%s(6,ns), hs%eps_p(ns), hs%w_p(ns), hs%dcbrt(size(ps%dcbrt)))
  end subroutine half_step_init
 
  !> First half kick, drift of x, and the predicted state at the end of the step (one
@@ -54,13 +56,21 @@ contains
   type(material_table), intent(in) :: mt
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
+  logical :: separate
   integer :: i, k, w
 
   call half_step_init(ps, ctl, hs)
+  ! damage caps S^{n+1/2} between strength's half kick and the generic ones: then the
+  ! strength half kicks come first, in a region of their own
+  separate = ctl%has_damage
+  if (separate) then
+   if (ctl%has_strength) call strength_kicks(ps, mt, dt, hs, .true.)
+   call damage_predict(ps, ctl, mt, dt, hs%dcbrt, hs%s)
+  endif
   !$omp parallel do default(none) schedule(static) private(k, w) if(ps%n >= min_parallel) &
-  !$omp shared(ctl, dt, hs, mt, ps)
+  !$omp shared(ctl, dt, hs, mt, ps, separate)
   do i = 1, ps%n
-   if (ctl%has_strength) call strength_predict(ps, mt, dt, hs, i)
+   if (ctl%has_strength .and. .not. separate) call strength_predict(ps, mt, dt, hs, i)
    do k = 1, n_kicks
     w = size(hs%kicks(k)%value, 1)
     hs%value(1:w,i,k) = hs%kicks(k)%value(:,i) + 0.5_dp*dt*hs%kicks(k)%rate(:,i)
@@ -80,18 +90,23 @@ contains
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
   real(dp) :: dinv
-  logical :: h_density
+  logical :: h_density, separate
   integer :: i
 
+  separate = ctl%has_damage
+  if (separate) then
+   if (ctl%has_strength) call strength_kicks(ps, mt, dt, hs, .false.)
+   call damage_correct(ps, ctl, mt, dt, hs%dcbrt)
+  endif
   dinv = 1.0_dp/ctl%ndim
   h_density = ctl%h_mode == h_mode_density
   ! Scalar pow: glibc's vector pow (which gfortran may call in a vectorised loop) can
   ! differ from the scalar one in the last bit, and results must not depend on that.
   !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
-  !$omp shared(ctl, dinv, dt, h_density, hs, mt, ps)
+  !$omp shared(ctl, dinv, dt, h_density, hs, mt, ps, separate)
   !GCC$ novector
   do i = 1, ps%n
-   if (ctl%has_strength) call strength_correct(ps, mt, dt, hs, i)
+   if (ctl%has_strength .and. .not. separate) call strength_correct(ps, mt, dt, hs, i)
    call complete_kicks(dt, hs, i)
    if (h_density) ps%h(i) = ctl%h_factor*(ps%m(i)/ps%rho(i))**dinv
   enddo
@@ -110,6 +125,26 @@ contains
    hs%kicks(k)%value(:,i) = hs%value(1:w,i,k) + 0.5_dp*dt*hs%kicks(k)%rate(:,i)
   enddo
  end subroutine complete_kicks
+
+ !> Strength's half kicks of every particle (first: predict, else correct), in one region.
+ subroutine strength_kicks(ps, mt, dt, hs, first)
+  type(particle_state), intent(inout) :: ps
+  type(material_table), intent(in) :: mt
+  real(dp), intent(in) :: dt
+  type(half_step), intent(inout) :: hs
+  logical, intent(in) :: first
+  integer :: i
+  !$omp parallel do default(none) schedule(static) if(ps%n >= min_parallel) &
+  !$omp shared(dt, first, hs, mt, ps)
+  do i = 1, ps%n
+   if (first) then
+    call strength_predict(ps, mt, dt, hs, i)
+   else
+    call strength_correct(ps, mt, dt, hs, i)
+   endif
+  enddo
+  !$omp end parallel do
+ end subroutine strength_kicks
 
  !> Strength, first half kick of particle i: S^{n+1/2} with the yield of t^n, and the
  !! predicted S.
