@@ -5,10 +5,11 @@ Printed, with the machine, the build and the thread count first:
 
 1. sphinxpy / PySPH per particle-step on PySPH's `cube` and on its `solid_mech.rings`,
    `solid_mech.impact` and `solid_mech.impact3d` examples (same particle counts, spacing
-   and h/dx; bench/problems.py), one thread each, both timed in this run (PySPH in a
-   subprocess of the environment given with --pysph; its "Run took" figure, which leaves
-   out its code generation).  PySPH's integrator evaluates the derivatives twice per step,
-   sphinxpy's leapfrog once: the ratio is per step, as the issue asks.
+   and h/dx; bench/problems.py), one thread each, both timed in this run in CPU time
+   (PySPH in a subprocess of the environment given with --pysph: 1 + N steps less 1 step,
+   so that its set-up and code generation cancel).  PySPH's integrator evaluates the
+   derivatives twice per step, sphinxpy's leapfrog once: the ratio is per step, as the
+   issue asks.
 2. Pair cost on one core [ns per neighbour pair and step]: CPU time / (n x mean neighbours
    inside the support x steps), for hydrodynamics (the WCSPH cube; a 3D ideal-gas box whose
    free surfaces expand) and a solid (6061-T6 block: Grueneisen + EPP + artificial stress).
@@ -124,24 +125,40 @@ def make(name: str, quick: bool):
 # ------------------------------------------------------------------ 1. PySPH
 PYSPH_RUNS = {   # name -> (pysph arguments, steps it makes)
     "cube": (["cube", "--np", "1.1e5"], 5),
-    "rings": (["solid_mech.rings", "--max-steps", "100"], 100),
-    "impact": (["solid_mech.impact", "--max-steps", "100"], 100),
-    "impact3d": (["solid_mech.impact3d", "--max-steps", "20"], 20),
+    "rings": (["solid_mech.rings"], 100),
+    "impact": (["solid_mech.impact"], 100),
+    "impact3d": (["solid_mech.impact3d"], 20),
 }
 
 
-def time_pysph(pysph: str, args: list, steps: int) -> tuple[int, float, int]:
-    """(particles, run seconds, steps) of a PySPH example on one thread."""
+def pysph_cpu(pysph: str, args: list, steps: int) -> tuple[int, float]:
+    """(particles, CPU seconds) of a PySPH example run for `steps` steps on one thread."""
     env = dict(os.environ, OMP_NUM_THREADS="1")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     with tempfile.TemporaryDirectory() as tmp:
-        out = subprocess.run([pysph, "run", *args, "--disable-output"], cwd=tmp, env=env,
+        out = subprocess.run([pysph, "run", *args, "--max-steps", str(steps),
+                              "--disable-output"], cwd=tmp, env=env,
                              capture_output=True, text=True, check=True).stdout
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     particles = sum(int(k) for k in re.findall(r"(\d+) (?:Projectile|Target) particles", out))
     m = re.search(r"Number of particles: (\d+)", out) or re.search(r"(\d+) particles", out)
     if not particles and m:
         particles = int(m.group(1))
-    seconds = float(re.search(r"Run took: ([0-9.]+) secs", out).group(1))
-    return particles, seconds, steps
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    return particles, cpu
+
+
+def time_pysph(pysph: str, args: list, steps: int) -> tuple[int, float, int]:
+    """(particles, CPU seconds of `steps` steps, steps) of a PySPH example on one thread.
+
+    The CPU time of a run of 1 + steps steps less that of a run of 1 step: PySPH's set-up
+    and its code generation (compiled and cached by the first run) cancel, and, unlike its
+    "Run took" wall-clock figure, the other processes of a shared machine do not count.
+    """
+    pysph_cpu(pysph, args, 1)                      # compiles and caches the example
+    n, one = pysph_cpu(pysph, args, 1)
+    _, more = pysph_cpu(pysph, args, 1 + steps)
+    return n, more - one, steps
 
 
 def section_pysph(pysph: str, quick: bool):
