@@ -6,7 +6,7 @@ Each measurement is one subprocess of a checkout's own virtual environment that 
 checkout's bench scripts and reports the CPU time (time.process_time, one OpenMP thread) of a
 fixed workload; rounds alternate old, new, old, new, ... and the median of each is compared.
 
-Usage: python bench/compare_builds.py OLD_CHECKOUT [NEW_CHECKOUT] [--rounds 5]
+Usage: python bench/compare_builds.py OLD_CHECKOUT [NEW_CHECKOUT] [--rounds 5] [--only sod]
 (each checkout with its .venv set up by `make setup`).
 """
 
@@ -72,11 +72,14 @@ def main():
     ap.add_argument("old", type=Path)
     ap.add_argument("new", type=Path, nargs="?", default=Path(__file__).resolve().parents[1])
     ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--only", default="", help="measure only the workloads whose name holds this")
     args = ap.parse_args()
     print(f"old: {args.old}\nnew: {args.new}\none OpenMP thread, CPU time, {args.rounds} "
           f"alternating rounds, medians")
     print("| workload | old | new | new / old |\n| --- | --- | --- | --- |")
     for name, snippet in WORKLOADS.items():
+        if args.only not in name:
+            continue
         times = {"old": [], "new": []}
         for _ in range(args.rounds):
             for which in ("old", "new"):

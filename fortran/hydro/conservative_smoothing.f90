@@ -107,7 +107,9 @@ contains
     j = nlist(k)
     g(k) = 0.0_dp
     if (mate(j) /= mat(i)) cycle
-    if (pair_cut(rule, i, j, -1.0_dp)) cycle        ! (as if in tension: cut by any separation)
+    if (rule%active) then
+     if (pair_cut(rule, i, j, -1.0_dp)) cycle        ! (as if in tension: cut by any separation)
+    endif
     ! from operands that are the same bits for (j,i), with one division:
     ! t = 1/((h_i + h_j)(rho_i + rho_j)), 1/h_ij = 2 (rho_i + rho_j) t
     dx = x(:,i) - hot(k_x:k_x+2,j)

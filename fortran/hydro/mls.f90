@@ -222,7 +222,9 @@ contains
     j = nlist(k)
     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
     if (r2 >= 4.0_dp*hij*hij) cycle
-    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    endif
     call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
     nn = nn + 1
     wsum = wsum + hot(8,j)*w
@@ -251,7 +253,9 @@ contains
     j = nlist(k)
     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
     if (r2 >= 4.0_dp*hij*hij) cycle
-    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    endif
     call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
     gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), -dx/h(i), w, gw)
     dv = hot(4:6,j) - v(:,i)

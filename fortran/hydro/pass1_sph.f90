@@ -96,7 +96,9 @@ contains
     hinv = 2.0_dp/(h(i) + hot(k_h,j))
     q = r*hinv
     if (q >= 2.0_dp) cycle
-    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    endif
     nn = nn + 1
     hd = sigma*h_power(hinv, ndim)
     mj = hot(k_mv,j)

@@ -100,7 +100,9 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(hi, cache%hot(c_h,j))
     if (r2 >= 4.0_dp*hij*hij) cycle
-    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    endif
     nn = nn + 1                  ! (a coincident neighbour still has W(0))
     call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)

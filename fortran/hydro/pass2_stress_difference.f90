@@ -86,7 +86,9 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
     if (r2 >= 4.0_dp*hij*hij) cycle
-    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    endif
     if (r2 <= 0.0_dp) cycle
     call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)

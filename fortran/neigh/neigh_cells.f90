@@ -22,10 +22,11 @@
 !! every particle satisfies |x_i - x0_i - c| + (h_i - h0_i) <= skin h0_i for one
 !! common displacement c (then no pair closer than h_i + h_j can be missing: a pair
 !! outside the list was (1 + skin)(h0_i + h0_j) apart, and x_i - x_j moved by at most
-!! |x_i - x0_i - c| + |x_j - x0_j - c|); c is the midrange of the displacements, so a body
-!! that moves as a whole, or two that move against each other, use the whole skin of the
-!! pair before the list is rebuilt.  With boundary planes c = 0 (a ghost moves as the
-!! mirror image of its source).  The pair loops skip candidates outside the support.
+!! |x_i - x0_i - c| + |x_j - x0_j - c|).  Two c are tried: 0, which suits particles of
+!! unequal h where the fast ones have the large h (a shock tube), and the midrange of the
+!! displacements, so that a body that moves as a whole, or two that move against each
+!! other, use the whole skin of the pair before the list is rebuilt.  With boundary planes
+!! only c = 0 (a ghost moves as the mirror image of its source).  The pair loops skip candidates outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
  use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes, plane_none
@@ -76,21 +77,13 @@ contains
   real(dp), intent(in) :: planes(3, max_planes)
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
-  real(dp) :: c(3)
   logical :: valid
-  integer :: i, nt
+  integer :: nt
 
   valid = h0(1) > 0.0_dp
-  if (valid) then
-   c = 0.0_dp
-   if (all(nint(planes(1,:)) == plane_none)) c = common_displacement(n, ndim, x, x0)
-   !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
-   !$omp shared(c, h, h0, n, nl, x, x0)
-   do i = 1, n
-    valid = valid .and. norm2(x(:,i) - x0(:,i) - c) + (h(i) - h0(i)) <= nl%skin*h0(i)
-   enddo
-   !$omp end parallel do
-  endif
+  if (valid) valid = covered(n, x, h, x0, h0, nl%skin, [0.0_dp, 0.0_dp, 0.0_dp])
+  if (h0(1) > 0.0_dp .and. .not. valid .and. all(nint(planes(1,:)) == plane_none)) &
+   valid = covered(n, x, h, x0, h0, nl%skin, common_displacement(n, ndim, x, x0))
   if (valid .and. allocated(nl%start)) return
   if (.not. valid) then
    x0 = x
@@ -113,6 +106,21 @@ contains
   endif
   nl%builds = nl%builds + 1
  end subroutine update_neighbours
+
+ !> Whether every particle is still covered by the list of reference (x0, h0) and skin:
+ !! |x - x0 - c| + (h - h0) <= skin h0 for the common displacement c [cm].
+ logical function covered(n, x, h, x0, h0, skin, c)
+  integer, intent(in) :: n
+  real(dp), intent(in) :: x(3,n), h(n), x0(3,n), h0(n), skin, c(3)
+  integer :: i
+  covered = .true.
+  !$omp parallel do default(none) schedule(static) reduction(.and.:covered) &
+  !$omp if(n >= min_parallel) shared(c, h, h0, n, skin, x, x0)
+  do i = 1, n
+   covered = covered .and. norm2(x(:,i) - x0(:,i) - c) + (h(i) - h0(i)) <= skin*h0(i)
+  enddo
+  !$omp end parallel do
+ end function covered
 
  !> Midrange (min + max)/2 of the displacements x - x0 along each of the ndim axes [cm].
  function common_displacement(n, ndim, x, x0) result(c)
