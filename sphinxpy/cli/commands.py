@@ -78,7 +78,7 @@ def cmd_check(args) -> int:
     from sphinxpy.materials import MaterialTable
     from sphinxpy.physics import active_packages
     from sphinxpy.run import event_times
-    from sphinxpy.run.setup import density_notes
+    from sphinxpy.run.setup import check_body_states, density_notes
     deck = _load_deck(args.deck, args.set)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SetupWarning)
@@ -86,6 +86,7 @@ def cmd_check(args) -> int:
     notes = [str(w.message) for w in caught] + density_notes(deck, mats)
     tm, hydro, visc = deck.section("time"), deck.section("hydro"), deck.section("viscosity")
     parts, body_lines = bodies.checked_bodies(deck)
+    check_body_states(deck, mats, parts)
     n = sum(bp.x.shape[0] for _, bp in parts)
     print(f"deck        {deck.path}")
     print(f"title       {deck.section('title').label}")
@@ -117,8 +118,9 @@ def _execute(sim, folder, args, resume: bool) -> int:
         sim.run(folder, progress=not args.quiet, resume=resume)
     except RunFailure as failure:
         print(f"sphinxpy: {failure}", file=sys.stderr)
-        print(f"sphinxpy: last state written to {out} (particles_failed.vtp, "
-              f"restart_failed.h5, failure.txt)", file=sys.stderr)
+        written = [name for name in ("particles_failed.vtp", "restart_failed.h5", "failure.txt")
+                   if (out / name).exists()]
+        print(f"sphinxpy: last state written to {out} ({', '.join(written)})", file=sys.stderr)
         return EXIT_RUN_FAILED
     except RunInterrupted as stop:
         last = latest_restart(out)

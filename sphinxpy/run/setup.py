@@ -14,7 +14,7 @@ from sphinxpy.materials import MaterialTable
 from sphinxpy.physics import active_packages
 from sphinxpy.state import ParticleState
 
-__all__ = ["density_notes", "energy_for_pressure", "initial_state"]
+__all__ = ["check_body_states", "density_notes", "energy_for_pressure", "initial_state"]
 
 
 def energy_for_pressure(mats: MaterialTable, mat, rho, p_target, e_guess=None):
@@ -48,6 +48,59 @@ def _energy_for_temperature(mats: MaterialTable, body) -> float:
                         f"{body['material']} has strength = {mats.models('strength')[k]}",
                         body.file, body.line, "temperature", "give pressure or energy instead")
     return cv * (body["temperature"] - t_room)
+
+
+def _body_energy(mats: MaterialTable, body, mat, rho) -> np.ndarray:
+    """Specific internal energy [cm^2/us^2] of particles of material indices ``mat`` at
+    densities ``rho`` [g/cm^3] of a body given by its energy, temperature or pressure."""
+    if body["energy"] is not None:
+        return np.full(rho.shape, body["energy"])
+    if body["temperature"] is not None:
+        return np.full(rho.shape, _energy_for_temperature(mats, body))
+    return energy_for_pressure(mats, mat, rho, np.full(rho.shape, body["pressure"]))
+
+
+def check_body_states(deck, mats: MaterialTable, parts) -> None:
+    """Refuse a body whose starting state the core cannot step (a one-line DeckError at the
+    body's line).
+
+    The state is the body's density [g/cm^3] and the energy from its energy, temperature
+    or pressure; refused are a pressure [Mbar], energy or sound speed [cm/us] that is not
+    finite, and one whose first time step cfl h / (c + |v|) [us] is below ``dt_min`` (the
+    core's time step is no longer, so that run would stop at once): ``density = 1e-300``
+    with a pressure of 1 Mbar has c ~ 1e150 cm/us.
+
+    Parameters
+    ----------
+    parts : list of (Statement, BodyParticles)
+        The bodies and their particles (:func:`sphinxpy.bodies.generate`).
+    """
+    tm, eta = deck.section("time"), deck.section("resolution")["h_over_dx"]
+    for body, bp in parts:
+        if bp.x.shape[0] == 0:
+            continue
+        rho = np.array([body["density"]])
+        mat = np.array([mats.index(body["material"])], dtype=np.int32)
+        with np.errstate(all="ignore"):
+            e = _body_energy(mats, body, mat, rho)
+            p, c = probes.eos(mats, mat, rho, e)
+            h = eta * np.min(bp.volume) ** (1.0 / deck.ndim)
+            scale = float(np.max(np.abs(bp.velocity)))      # |v| without overflow
+            v = scale * float(np.max(np.linalg.norm(bp.velocity / scale, axis=1))) \
+                if 0 < scale < np.inf else scale
+            speed = c[0] + v
+            dt = tm["cfl"] * h / speed if speed > 0 else np.inf
+        state = (f"density {rho[0]:.6g} g/cm^3, specific energy {e[0]:.6g} cm^2/us^2, "
+                 f"pressure {p[0]:.6g} Mbar, sound speed {c[0]:.6g} cm/us, speed {v:.6g} cm/us")
+        if not np.all(np.isfinite([e[0], p[0], c[0], v])):
+            why = f"its starting state is not finite ({state})"
+        elif dt < tm["dt_min"]:
+            why = (f"its starting state ({state}) allows a time step of at most {dt:.3g} us, "
+                   f"below dt_min = {tm['dt_min']:.3g} us")
+        else:
+            continue
+        raise DeckError(f"body {body.label}: {why}", body.file, body.line, body.label,
+                        "check its density, pressure, energy and velocity")
 
 
 def density_notes(deck, mats: MaterialTable) -> list[str]:
@@ -84,6 +137,7 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
     for note in density_notes(deck, mats):
         warnings.warn(note, SetupWarning, stacklevel=2)
     parts = bodies.generate(deck, empty=True)
+    check_body_states(deck, mats, parts)
     st = ParticleState(sum(bp.x.shape[0] for _, bp in parts),
                        packages=active_packages(deck, mats))
     st.id[:] = np.arange(st.n)
@@ -100,11 +154,5 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
         st.h[sl] = eta * bp.volume ** (1.0 / ndim)
         st.mat[sl] = mats.index(body["material"])
         st.body[sl] = ibody
-        if body["energy"] is not None:
-            st.e[sl] = body["energy"]
-        elif body["temperature"] is not None:
-            st.e[sl] = _energy_for_temperature(mats, body)
-        else:
-            st.e[sl] = energy_for_pressure(mats, st.mat[sl], st.rho[sl],
-                                           np.full(sl.stop - sl.start, body["pressure"]))
+        st.e[sl] = _body_energy(mats, body, st.mat[sl], st.rho[sl])
     return st

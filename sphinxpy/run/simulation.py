@@ -189,8 +189,6 @@ class Simulation:
             series = vtkout.PvdSeries(folder.path, "particles")
             if resume:
                 series.truncate_after(self.state.t)
-        if not resume:
-            self.start()
         self.stats = RunStats(self.state)
         records = Records(self, folder, resume)
         live = self._live_picture(folder)
@@ -203,6 +201,8 @@ class Simulation:
         outcome = "completed"
         try:
             with stopper:
+                if not resume:
+                    self.start()        # inside: a failure of the first derivatives is reported
                 records.record_now(self)
                 for t_event in events:
                     self.advance_to(t_event, reporter, stopper.reason, records, live)
@@ -251,14 +251,16 @@ class Simulation:
                            window=out["picture_window"])
 
     def _write_failure(self, folder, failure) -> None:
-        """The bad state (VTK and checkpoint) and the diagnostic of a failed run."""
+        """The diagnostic and the bad state (VTK, and a checkpoint unless the first
+        derivatives failed) of a failed run."""
         from sphinxpy.io import restart
         try:
-            self._write_vtp(folder, "particles_failed.vtp")
-            self.checkpoint(folder, folder.path / "restart_failed.h5")
             folder.record("failure.txt")
             with folder.writing(folder.path / "failure.txt"):
                 (folder.path / "failure.txt").write_text(str(failure) + "\n")
+            self._write_vtp(folder, "particles_failed.vtp")
+            if self.reference is not None:
+                self.checkpoint(folder, folder.path / "restart_failed.h5")
         except (OutputError, restart.RestartError) as exc:
             self.notify(f"could not write the failed state: {exc}")
 

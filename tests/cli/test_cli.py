@@ -82,10 +82,13 @@ def test_missing_deck_file(capsys):
 
 
 def test_failed_run_exits_3_with_diagnostic(tmp_path, capsys):
-    """A run whose time step collapses stops cleanly: exit 3, diagnostic, last state on disk."""
+    """A run whose time step collapses stops cleanly: exit 3, diagnostic, last state on disk.
+
+    dt_min = 5e-4 us lies between the first step (4.3e-4 us) and the set-up's bound
+    cfl h / c = 9.5e-4 us (a dt_min above that bound is refused before the run)."""
     out = tmp_path / "collapse"
     code = main(["run", str(DECKS / "sod.deck"), "--output", str(out), "--quiet",
-                 "--set", "time.dt_min=1"])
+                 "--set", "time.dt_min=5e-4"])
     assert code == 3
     err = capsys.readouterr().err
     assert "time step" in err and "first bad particle" in err

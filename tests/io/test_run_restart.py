@@ -74,6 +74,19 @@ def test_failure_writes_diagnostic_and_loadable_checkpoint(tmp_path):
     assert np.isnan(data.arrays["e"][17])
 
 
+def test_failure_of_the_first_derivatives_writes_the_diagnostic(tmp_path):
+    """A state the first derivatives refuse (a bad initial particle) leaves failure.txt and
+    the bad state too, as the command line says (61435cd wrote neither); no checkpoint, as
+    the state has no derivatives to restart from."""
+    sim = Simulation(deck())
+    sim.state.e[17] = np.nan
+    with pytest.raises(RunFailure, match="is not finite") as info:
+        sim.run(tmp_path, progress=False)
+    assert (tmp_path / "failure.txt").read_text() == f"{info.value}\n"
+    assert (tmp_path / "particles_failed.vtp").exists()
+    assert not (tmp_path / "restart_failed.h5").exists()
+
+
 def test_sigterm_writes_checkpoint_and_exits_cleanly(tmp_path):
     """A running `sphinxpy run` that gets SIGTERM checkpoints and exits with status 4."""
     long = DECK.replace("stop = 0.1", "stop = 50").replace("output every = 0.02", "output every = 10")
