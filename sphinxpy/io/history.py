@@ -16,6 +16,9 @@ free-surface velocimeter would.  With strength it adds the total stress
 sigma = -p I + S [Mbar] (Voigt order, tension positive) and the equivalent plastic strain,
 and the temperature [K] when a material has a thermal strength model.
 
+Both are in the internal cm-g-us units whatever the deck's ``units``, and labelled: the
+run folder's ``units.csv`` (:func:`write_units`) gives the unit of every column of both.
+
 Rows at times between two steps are interpolated linearly in time between the states
 before and after the step (:mod:`sphinxpy.run.records`), so fine records do not shorten
 the time step.
@@ -29,13 +32,23 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "history_columns",
-           "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows"]
+           "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows",
+           "column_unit", "write_units", "UNITS_FILE"]
 
 HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "particles", "wall", "mass", "px", "py", "pz",
                    "kinetic", "internal", "package", "total", "energy_drift")
 _SUMS = ("mass", "px", "py", "pz", "kinetic", "internal", "package", "total")
 _TRACER_BASE = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
 _STRESS = tuple(f"sigma_{c}" for c in ("xx", "yy", "zz", "xy", "yz", "xz"))
+UNITS_FILE = "units.csv"
+_ENERGY = "g cm^2/us^2"
+#: Unit of each column of history.csv and tracers.csv ("1": a pure number, "": text).
+_UNITS = {"t": "us", "step": "1", "dt": "us", "limiter": "", "particles": "1", "wall": "s",
+          "mass": "g", "px": "g cm/us", "py": "g cm/us", "pz": "g cm/us", "kinetic": _ENERGY,
+          "internal": _ENERGY, "package": _ENERGY, "total": _ENERGY, "energy_drift": "1",
+          "tracer": "", "id": "1", "x": "cm", "y": "cm", "z": "cm", "vx": "cm/us",
+          "vy": "cm/us", "vz": "cm/us", "rho": "g/cm^3", "p": "Mbar", "e": "cm^2/us^2",
+          "eps_p": "1", "temperature": "K"} | {name: "Mbar" for name in _STRESS}
 
 
 def diagnostics(st, controls=None) -> dict[str, float]:
@@ -138,6 +151,22 @@ def tracer_rows(tracers, t: float, values: dict) -> list[list]:
             row.append(f"{values['temperature'][k]:.12g}")
         rows.append(row)
     return rows
+
+
+def column_unit(name: str) -> str:
+    """The unit of a history.csv or tracers.csv column (``kinetic_<material>``: energy)."""
+    kind = name.split("_", 1)[0]
+    return _UNITS[name] if name in _UNITS else _UNITS[kind]
+
+
+def write_units(path: Path, tables: dict) -> None:
+    """Write ``units.csv``: ``file,column,unit`` for every column of ``tables``
+    (file name -> its columns)."""
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(("file", "column", "unit"))
+        out.writerows((file, name, column_unit(name)) for file, columns in tables.items()
+                      for name in columns)
 
 
 class CsvSeries:

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphinxpy.io.history import (CsvSeries, history_columns, history_row, history_values,
-                                 tracer_columns, tracer_rows, tracer_values)
+                                 tracer_columns, tracer_rows, tracer_values, UNITS_FILE,
+                                 write_units)
 
 __all__ = ["Records", "SampledSeries", "Snapshot"]
 
@@ -106,10 +107,15 @@ class Records:
     def __init__(self, sim, folder, resume: bool):
         self.wall0 = wallclock.perf_counter()
         after = sim.state.t if resume else None
+        tables = {"history.csv": history_columns(sim.materials)}
+        if sim.tracers:
+            tables["tracers.csv"] = tracer_columns(sim.state, sim.materials)
+        folder.record(UNITS_FILE)
+        with folder.writing(folder.path / UNITS_FILE):
+            write_units(folder.path / UNITS_FILE, tables)
         folder.record("history.csv")
         with folder.writing(folder.path / "history.csv"):
-            history = CsvSeries(folder.path / "history.csv", history_columns(sim.materials),
-                                after)
+            history = CsvSeries(folder.path / "history.csv", tables["history.csv"], after)
         self.series = [SampledSeries(history, sim.event_times("history_every"),
                                      history_values, self._history_rows, after)]
         if sim.tracers:
@@ -117,8 +123,7 @@ class Records:
             self._index = None
             folder.record("tracers.csv")
             with folder.writing(folder.path / "tracers.csv"):
-                log = CsvSeries(folder.path / "tracers.csv",
-                                tracer_columns(sim.state, sim.materials), after)
+                log = CsvSeries(folder.path / "tracers.csv", tables["tracers.csv"], after)
             self.series.append(SampledSeries(log, sim.event_times("tracer_every"),
                                              self._tracer_values, self._tracer_rows, after))
 

@@ -58,6 +58,7 @@ class RunStats:
                          "end of each core call)")
         last = latest_restart(folder.path)
         lines += [f"files       {folder.path}: particles.pvd ({outputs} VTK files), "
-                  f"history.csv" + (", tracers.csv" if sim.tracers else ""),
+                  f"history.csv" + (", tracers.csv" if sim.tracers else "")
+                  + " (cm-g-us; every column's unit in units.csv)",
                   f"checkpoint  {last if last is not None else 'none'}"]
         return "\n".join(lines)

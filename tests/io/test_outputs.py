@@ -91,6 +91,26 @@ def test_pvd_times_have_no_float_noise(tmp_path):
     assert times == ["0", "0.025", "0.05", "0.07"], times
 
 
+def test_history_and_tracer_columns_are_labelled_with_their_units(flyer):
+    """units.csv names the unit of every column of history.csv and tracers.csv."""
+    sim, out = flyer
+    units = {(r["file"], r["column"]): r["unit"] for r in table(out / "units.csv")}
+    for name in ("history.csv", "tracers.csv"):
+        with (out / name).open(newline="") as f:
+            header = next(csv.reader(f))
+        assert {c for f, c in units if f == name} == set(header), (name, header)
+    expect = {("history.csv", "t"): "us", ("history.csv", "wall"): "s",
+              ("history.csv", "px"): "g cm/us", ("history.csv", "total"): "g cm^2/us^2",
+              ("history.csv", "kinetic_cu"): "g cm^2/us^2", ("tracers.csv", "x"): "cm",
+              ("tracers.csv", "vx"): "cm/us", ("tracers.csv", "rho"): "g/cm^3",
+              ("tracers.csv", "p"): "Mbar", ("tracers.csv", "sigma_xy"): "Mbar",
+              ("tracers.csv", "e"): "cm^2/us^2", ("tracers.csv", "temperature"): "K",
+              ("tracers.csv", "eps_p"): "1"}
+    wrong = {key: (units[key], unit) for key, unit in expect.items() if units[key] != unit}
+    assert not wrong, f"(got, expected) units: {wrong}"
+    assert "units.csv" in (out / ".sphinxpy-files").read_text().split()
+
+
 def test_history_at_its_own_interval_with_clock_count_and_materials(flyer):
     sim, out = flyer
     rows = table(out / "history.csv")
