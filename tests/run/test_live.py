@@ -49,3 +49,37 @@ def test_no_window_without_a_display(tmp_path, monkeypatch):
     assert not LivePicture(None, 10, "density", window=False).window
     picture = LivePicture(None, 10, "density")
     assert [picture.steps_to_next(s) for s in (0, 3, 9, 10)] == [10, 7, 1, 10]
+
+
+def test_window_shows_each_refresh_when_there_is_a_display(tmp_path, monkeypatch):
+    """With a display and an interactive backend the window (matplotlib figure
+    "sphinxpy") shows every refresh: its image is the pixels of live.png each time.
+
+    No X server here: DISPLAY is set and pyplot reports a window backend, while the
+    figure itself draws with Agg; pause (the window's event loop) is counted."""
+    import matplotlib.pyplot as plt
+    monkeypatch.setenv("DISPLAY", ":99")
+    monkeypatch.setattr(plt, "get_backend", lambda: "TkAgg")
+    pauses = []
+    monkeypatch.setattr(plt, "pause", pauses.append)
+    monkeypatch.setattr(plt, "ion", lambda: None)
+    shown = []
+    real = LivePicture._show
+
+    def show(self, pixels):
+        real(self, pixels)
+        with Image.open(self.folder.path / "live.png") as picture:
+            on_disk = np.asarray(picture.convert("RGB"))
+        shown.append(np.array_equal(np.asarray(self._image.get_array())[..., :3], on_disk))
+
+    monkeypatch.setattr(LivePicture, "_show", show)
+    plt.close("sphinxpy")
+    sim = Simulation(parse_deck_text(DECK.replace("every = 0.025", "every = 0.025  "
+                                                  "picture_every = 10"), filename="w.deck"))
+    sim.run(tmp_path / "w", progress=False)
+    try:
+        assert plt.fignum_exists("sphinxpy"), "no window was opened"
+        assert len(shown) == len(pauses) == sim.state.step // 10 >= 3, (shown, pauses)
+        assert all(shown), f"the window did not show live.png at refreshes {shown}"
+    finally:
+        plt.close("sphinxpy")
