@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up everything sphinxpy needs on a Debian machine, then install it into a
-# virtual environment: gfortran and Open MPI from apt when missing, the venv,
-# the build tools and the package (editable: editing a .f90 rebuilds on import).
+# virtual environment: gfortran, Open MPI, gcc and Python's venv and headers from apt
+# when missing, the venv, the build tools and the package (editable: editing a .f90
+# rebuilds on import).
 # Usage: tools/setup.sh [VENV]   (default .venv)
 set -euo pipefail
 venv=${1:-.venv}
@@ -11,6 +12,15 @@ missing=()
 command -v gfortran >/dev/null 2>&1 || missing+=(gfortran)
 command -v mpirun >/dev/null 2>&1 || missing+=(openmpi-bin libopenmpi-dev)
 command -v pkg-config >/dev/null 2>&1 || missing+=(pkg-config)
+command -v cc >/dev/null 2>&1 || missing+=(gcc)
+# A fresh Debian has python3 without venv/ensurepip and without the headers f2py builds against.
+if command -v python3 >/dev/null 2>&1; then
+  python3 -c "import ensurepip, venv" 2>/dev/null || missing+=(python3-venv)
+  python3 -c "import os, sysconfig; assert os.path.isfile(os.path.join(
+    sysconfig.get_paths()['include'], 'Python.h'))" 2>/dev/null || missing+=(python3-dev)
+else
+  missing+=(python3 python3-venv python3-dev)
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]} with apt-get"
   if [ "$(id -u)" -eq 0 ]; then sudo=""; elif command -v sudo >/dev/null; then sudo=sudo; else
