@@ -26,7 +26,9 @@ the time step.
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
@@ -172,16 +174,18 @@ def write_units(path: Path, tables: dict) -> None:
 class CsvSeries:
     """A CSV time series (first column t), flushed after every write.
 
-    With ``after`` (a restart time) the lines of an existing file up to that
-    time are kept and the series continues; otherwise it starts anew.
+    With ``after`` (a restart time) the complete lines of an existing file up to that
+    time are kept and the series continues (a last line cut short by a write that failed,
+    e.g. on a full disk, is dropped); otherwise it starts anew.
     """
 
     def __init__(self, path: Path, columns, after: float | None = None):
         kept = []
         if after is not None and path.exists():
-            with path.open(newline="") as old:
-                rows = list(csv.reader(old))[1:]
-            kept = [r for r in rows if r and float(r[0]) <= after]
+            text = path.read_text(encoding="utf-8", errors="replace")
+            rows = list(csv.reader(io.StringIO(text[:text.rfind("\n") + 1])))[1:]
+            kept = [r for r in rows if len(r) == len(columns) and float(r[0]) <= after]
+        self.path = path
         self._file = open(path, "w", newline="")
         self._csv = csv.writer(self._file)
         self._csv.writerow(columns)
@@ -192,4 +196,8 @@ class CsvSeries:
         self._file.flush()
 
     def close(self) -> None:
-        self._file.close()
+        """Close the file; every row was flushed when written, so a close that fails
+        (its buffer holding only the rows whose write already failed) is not reported
+        again."""
+        with contextlib.suppress(OSError):
+            self._file.close()

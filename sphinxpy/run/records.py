@@ -105,7 +105,7 @@ class Records:
     """
 
     def __init__(self, sim, folder, resume: bool):
-        self.wall0 = wallclock.perf_counter()
+        self.wall0, self.folder = wallclock.perf_counter(), folder
         after = sim.state.t if resume else None
         tables = {"history.csv": history_columns(sim.materials)}
         if sim.tracers:
@@ -164,9 +164,11 @@ class Records:
         return [s.capture(sim) if s.next_time() < t_end else None for s in self.series]
 
     def record(self, before: list, sim) -> None:
-        """Write every row due up to the current state (after a core call)."""
+        """Write every row due up to the current state (after a core call); a file that
+        cannot be written raises :class:`~sphinxpy.errors.OutputError`."""
         for s, snap in zip(self.series, before):
-            s.record(snap, sim)
+            with self.folder.writing(s.series.path):
+                s.record(snap, sim)
 
     def record_now(self, sim) -> None:
         """Write the rows due at the current state (the start of a run)."""

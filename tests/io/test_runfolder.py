@@ -114,6 +114,62 @@ def test_full_disk_stops_the_run_and_keeps_the_last_good_checkpoint(tmp_path, mo
     assert not [p for p in out.iterdir() if runfolder.is_temporary(p.name)]
 
 
+def limited_run(deck, out, max_bytes):
+    """``sphinxpy run deck -o out`` in a process whose files may not grow past
+    ``max_bytes`` (RLIMIT_FSIZE: the kernel refuses the write with EFBIG, as a full disk
+    refuses it with ENOSPC, whatever library writes); returns the process."""
+    import resource
+    import signal
+    import subprocess
+    import sys
+
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (max_bytes, max_bytes))
+
+    return subprocess.run([sys.executable, "-m", "sphinxpy", "run", str(deck), "-o", str(out),
+                           "--quiet"], preexec_fn=limit, capture_output=True, text=True,
+                          env=dict(os.environ, OMP_NUM_THREADS="1"), timeout=300)
+
+
+def test_file_the_system_refuses_to_grow_stops_the_run_and_the_restart_loses_nothing(
+        tmp_path, capsys):
+    """history.csv (a row every 1e-4 us) outgrows what the system lets a file hold after
+    the checkpoint at 0.02 us: one line, exit 2, that checkpoint named and intact, no
+    temporary; restarted from it (no limit), the run writes the uninterrupted run's files
+    (61435cd: a traceback, exit 1)."""
+    deck = tmp_path / "rows.deck"
+    deck.write_text(SMALL.replace("stop = 0.04", "stop = 0.05")
+                    .replace("restart_every = 0.02", "restart_every = 0.02  history_every = 1e-4"))
+    whole = tmp_path / "whole"
+    assert main(["run", str(deck), "-o", str(whole), "--quiet"]) == 0
+    max_bytes = max(p.stat().st_size for p in whole.glob("restart_*.h5")) + 4096
+    assert (whole / "history.csv").stat().st_size > max_bytes
+    out = tmp_path / "limited"
+    proc = limited_run(deck, out, max_bytes)
+    lines = proc.stderr.strip().splitlines()
+    good = restart.latest_restart(out)
+    assert proc.returncode == 2 and len(lines) == 1 and "Traceback" not in proc.stderr, \
+        (proc.returncode, proc.stderr)
+    assert f"cannot write '{out / 'history.csv'}'" in lines[0] and f"'{good}'" in lines[0], \
+        lines[0]
+    assert restart.read_restart(good).time == pytest.approx(0.02)
+    assert not [p for p in out.iterdir() if runfolder.is_temporary(p.name)]
+    capsys.readouterr()
+    assert main(["restart", str(good), "--quiet"]) == 0
+    for name in sorted(p.name for p in whole.glob("particles*")):
+        assert (out / name).read_bytes() == (whole / name).read_bytes(), f"{name} differs"
+
+    def rows(path):
+        table = [line.split(",") for line in path.read_text().splitlines()]
+        wall = table[0].index("wall")
+        return [row[:wall] + row[wall + 1:] for row in table]
+
+    one, two = rows(whole / "history.csv"), rows(out / "history.csv")
+    assert len(one) == len(two) and one == two, \
+        f"history differs: {len(two)} rows, uninterrupted {len(one)}"
+
+
 def test_write_error_in_the_middle_of_a_file_is_one_line(tmp_path, deck_file, capsys,
                                                          monkeypatch):
     """A write that fails with ENOSPC after part of a VTK file: exit 2, one line, the
