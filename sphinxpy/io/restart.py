@@ -311,7 +311,10 @@ def write_restart(path, sim, compression: str | None = None) -> Path:
     tmp = final.with_name(f".{final.name}.tmp-{os.getpid()}")
     prev = final.with_name(final.name + ".prev")
     try:
-        with h5py.File(tmp, "w") as f:
+        # HDF5 writes through a Python file: a write the system refuses (full disk, file
+        # too large) comes back as an exception, where HDF5's own file driver leaves its
+        # cache broken and the process segfaults at exit.
+        with open(tmp, "w+b") as raw, h5py.File(raw, "w") as f:
             _write_root(f, sim)
             _write_deck(f, sim)
             _write_particles(f, sim, compression)
@@ -327,13 +330,24 @@ def write_restart(path, sim, compression: str | None = None) -> Path:
             _keep_previous(final, prev)
         os.replace(tmp, final)
         _fsync(final.parent)
-    except OSError as exc:
-        raise RestartError(f"cannot write restart file '{final}': {exc}; check the "
-                           "folder's permissions and free space") from exc
+    except (OSError, SystemError) as exc:      # SystemError: h5py's wrapping of an OSError
+        raise RestartError(f"cannot write restart file '{final}': {_system_reason(exc)}; "
+                           "check the folder's permissions and free space") from exc
     finally:
         if tmp.exists():
             tmp.unlink()
     return final
+
+
+def _system_reason(exc: BaseException) -> str:
+    """The operating system's reason for a failed write: the OSError in the chain of
+    ``exc`` (its ``strerror`` when it has one), else ``exc`` itself."""
+    cause = exc
+    while cause is not None and not isinstance(cause, OSError):
+        cause = cause.__cause__ or cause.__context__
+    if cause is None:
+        return str(exc)
+    return cause.strerror or str(cause)
 
 
 # ---------------------------------------------------------------- reading

@@ -170,6 +170,20 @@ def test_file_the_system_refuses_to_grow_stops_the_run_and_the_restart_loses_not
         f"history differs: {len(two)} rows, uninterrupted {len(one)}"
 
 
+def test_checkpoint_the_system_refuses_to_write_is_one_line(tmp_path, deck_file):
+    """A restart file larger than the system lets a file grow fails inside HDF5: one line,
+    exit 2, no checkpoint and no temporary left (61435cd: h5py tracebacks)."""
+    out = tmp_path / "limited"
+    proc = limited_run(deck_file, out, 30_000)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1 and "Traceback" not in proc.stderr, \
+        (proc.returncode, proc.stderr)
+    assert "cannot write restart file" in lines[0] and "no checkpoint was written yet" \
+        in lines[0], lines[0]
+    left = sorted(p.name for p in out.iterdir() if p.name.startswith(("restart", ".restart")))
+    assert not left, left
+
+
 def test_write_error_in_the_middle_of_a_file_is_one_line(tmp_path, deck_file, capsys,
                                                          monkeypatch):
     """A write that fails with ENOSPC after part of a VTK file: exit 2, one line, the
