@@ -155,4 +155,7 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
         st.mat[sl] = mats.index(body["material"])
         st.body[sl] = ibody
         st.e[sl] = _body_energy(mats, body, st.mat[sl], st.rho[sl])
+    for package in st.layout.packages:      # e.g. flaws from the deck's seed and the ids
+        if package.initialise is not None and st.layout.is_active(package):
+            package.initialise(st, deck, mats)
     return st
