@@ -129,13 +129,13 @@ def _args(st: ParticleState, ctl: Controls, mats: MaterialTable) -> list:
 
 
 def derivatives(st: ParticleState, ctl: Controls, mats: MaterialTable) -> str:
-    """Evaluate every time derivative of the state and its next time step.
+    """Evaluate every time derivative of the state at its time ``st.t`` and its next time step.
 
     Sets ``st.dt``; returns what limits it.  Raises :class:`~sphinxpy.errors.RunFailure`
     if a particle's state fails the core's check.
     """
     from sphinxpy.errors import RunFailure
-    dt, limiter, bad, check = _core.derivatives(*_args(st, ctl, mats))
+    dt, limiter, bad, check = _core.derivatives(*_args(st, ctl, mats), st.t)
     if bad > 0:
         name, what = CHECKS[check]
         raise RunFailure(f"particle {bad - 1}: {name} is not {what}"

@@ -5,14 +5,14 @@
 !! numpy arrays (Fortran-ordered views, no copies), bound to the core's types here.
 !! Thread safety: no DATA, SAVE, COMMON or module state; the GIL is released.
 
-!> Every time derivative of the state (one evaluation) and the next dt.
+!> Every time derivative of the state at time t (one evaluation) and the next dt.
 subroutine derivatives(&
    n, n_strength, n_mls, nmat, id, x, v, e, &
    rho, h, m, mat, body, a, dedt, drhodt, &
    dhdt, x0, h0, p, cs, divv, curlv, vsig, &
    nneigh, s, dsdt, eps_p, epsdot_p, w_p, mls_order, method_id, &
-   eos_id, eos_par, strength_id, strength_par, ctl_real, ctl_int, dt, limiter, &
-   bad, failed_check)
+   eos_id, eos_par, strength_id, strength_par, ctl_real, ctl_int, t, dt, &
+   limiter, bad, failed_check)
  use sph_state, only: particle_state, run_controls, material_table, bind_controls
  use step_driver, only: step_derivatives_and_dt
  implicit none
@@ -49,8 +49,9 @@ subroutine derivatives(&
  double precision, intent(in), target :: eos_par(10,nmat)
  integer, intent(in), target :: strength_id(nmat)
  double precision, intent(in), target :: strength_par(15,nmat)
- double precision, intent(in) :: ctl_real(36)
- integer, intent(in) :: ctl_int(11)
+ double precision, intent(in) :: ctl_real(42)
+ integer, intent(in) :: ctl_int(12)
+ double precision, intent(in) :: t
  double precision, intent(out) :: dt
  integer, intent(out) :: limiter, bad, failed_check
  !f2py threadsafe
@@ -96,7 +97,7 @@ subroutine derivatives(&
  mt%strength_par => strength_par
  mt%nmat = nmat
  call bind_controls(ctl, ctl_real, ctl_int)
- call step_derivatives_and_dt(ps, ctl, mt, dt, limiter, bad, failed_check)
+ call step_derivatives_and_dt(ps, ctl, mt, t, dt, limiter, bad, failed_check)
 end subroutine derivatives
 
 !> Leapfrog steps from t to t_end (at most max_steps); new t, next dt, status.
@@ -143,8 +144,8 @@ subroutine advance(&
  double precision, intent(in), target :: eos_par(10,nmat)
  integer, intent(in), target :: strength_id(nmat)
  double precision, intent(in), target :: strength_par(15,nmat)
- double precision, intent(in) :: ctl_real(36)
- integer, intent(in) :: ctl_int(11)
+ double precision, intent(in) :: ctl_real(42)
+ integer, intent(in) :: ctl_int(12)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt
  double precision, intent(in) :: t_end

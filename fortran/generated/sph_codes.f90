@@ -83,6 +83,9 @@ module sph_codes
  integer, parameter :: h_mode_fixed = 0
  integer, parameter :: h_mode_density = 1
  integer, parameter :: h_mode_rate = 2
+ integer, parameter :: geometry_cartesian = 0
+ integer, parameter :: geometry_cylindrical = 1
+ integer, parameter :: geometry_spherical = 2
  ! statuses of a stepping call
  integer, parameter :: status_done = 0
  integer, parameter :: status_step_budget = 1
@@ -91,7 +94,8 @@ module sph_codes
  ! time-step votes (the limiter reported)
  integer, parameter :: vote_courant = 1
  integer, parameter :: vote_acceleration = 2
- integer, parameter :: n_votes = 2
+ integer, parameter :: vote_axis = 3
+ integer, parameter :: n_votes = 3
  ! per-particle checks (0: the particle is fine)
  integer, parameter :: check_x = 1   !< x finite
  integer, parameter :: check_v = 2   !< v finite

@@ -50,7 +50,7 @@ module sph_state
   real(dp) :: dt_min = 0.0_dp   !< time-step floor [us]
   real(dp) :: skin = 0.0_dp   !< neighbour-list reach beyond the support, relative to h
   real(dp) :: domain(6) = 0.0_dp   !< lower and upper corner of the domain [cm]
-  real(dp) :: planes(18) = 0.0_dp   !< boundary planes: kind (0 none, 1 reflect), axis (1-3), position [cm], six of them
+  real(dp) :: planes(24) = 0.0_dp   !< boundary planes: kind (0 none, 1 reflect, 2 wall, 3 wall without slip, 4 periodic), axis (1-3), position [cm] and velocity [cm/us] (periodic: lower and upper [cm]), six of them
   real(dp) :: alpha = 0.0_dp   !< linear viscosity coefficient
   real(dp) :: beta = 0.0_dp   !< quadratic viscosity coefficient
   real(dp) :: eta2 = 0.0_dp   !< singularity guard eta^2/h^2
@@ -64,6 +64,7 @@ module sph_state
   logical :: continuity = .false.   !< the density follows eq. 1 (integrated)
   integer :: h_mode = 0   !< how h evolves
   logical :: h_rate = .false.   !< h follows dh/dt = (h/d) div v (integrated)
+  integer :: geometry = 0   !< kind of geometry: cartesian, cylindrical (1D cylindrical, RZ: rings about the axis) or spherical (1D: shells)
   logical :: balsara = .false.   !< Balsara switch
   integer :: art_n = 0   !< exponent n of f_ij^n
   logical :: has_strength = .false.   !< package strength is active
@@ -103,13 +104,13 @@ contains
   ctl%dt_min = ctl_real(3)
   ctl%skin = ctl_real(4)
   ctl%domain = ctl_real(5:10)
-  ctl%planes = ctl_real(11:28)
-  ctl%alpha = ctl_real(29)
-  ctl%beta = ctl_real(30)
-  ctl%eta2 = ctl_real(31)
-  ctl%art_epsilon = ctl_real(32)
-  ctl%smoothing_alpha = ctl_real(33)
-  ctl%gravity = ctl_real(34:36)
+  ctl%planes = ctl_real(11:34)
+  ctl%alpha = ctl_real(35)
+  ctl%beta = ctl_real(36)
+  ctl%eta2 = ctl_real(37)
+  ctl%art_epsilon = ctl_real(38)
+  ctl%smoothing_alpha = ctl_real(39)
+  ctl%gravity = ctl_real(40:42)
   ctl%method = ctl_int(1)
   ctl%mls_order = ctl_int(2)
   ctl%ndim = ctl_int(3)
@@ -117,10 +118,11 @@ contains
   ctl%continuity = ctl_int(5) /= 0
   ctl%h_mode = ctl_int(6)
   ctl%h_rate = ctl_int(7) /= 0
-  ctl%balsara = ctl_int(8) /= 0
-  ctl%art_n = ctl_int(9)
-  ctl%has_strength = ctl_int(10) /= 0
-  ctl%has_mls = ctl_int(11) /= 0
+  ctl%geometry = ctl_int(8)
+  ctl%balsara = ctl_int(9) /= 0
+  ctl%art_n = ctl_int(10)
+  ctl%has_strength = ctl_int(11) /= 0
+  ctl%has_mls = ctl_int(12) /= 0
  end subroutine bind_controls
 
  !> The first failed check of particle i (0: every declared check passes).

@@ -8,13 +8,15 @@
 !!   3 per particle     EOS (pressure, sound speed; longitudinal with strength), then the
 !!                      artificial stress R_i
 !!   4 pass 2           accelerations and heating (eqs. 8, 10; 32; 31), viscosity
-!!   5 after the pairs  dS/dt (eq. 12), dh/dt
+!!   5 after the pairs  dh/dt; the hoop terms of a curvilinear geometry; dS/dt (eq. 12);
+!!                      external gravity
+!! In a curvilinear geometry the pair passes see the weighted masses m / w(r) (geom_hoop).
 !! Optional packages are called only when active (ctl%has_<package> or their control), so a
 !! deck that does not ask for them pays nothing.  The state is owned by the caller.
 module step_derivs
  use sph_kinds, only: dp
  use sph_codes, only: method_sph, method_stress_difference, method_mls, code_method_mls, &
-                      h_mode_rate
+                      h_mode_rate, geometry_cartesian
  use sph_state, only: particle_state, run_controls, material_table
  use neigh_cells, only: neighbour_list, update_neighbours
  use bnd_ghosts, only: ghost_list, ghost_int_columns
@@ -29,20 +31,23 @@ module step_derivs
  use eos, only: eos_update
  use strength, only: stress_rates, longitudinal_speed
  use ext_gravity, only: add_gravity
+ use geom_hoop, only: weighted_masses, hoop_terms
  implicit none
  private
  public :: derivatives, pressure_and_speed
 
 contains
 
- !> All time derivatives of the state: neighbours, eq. 7 or 1, EOS, eqs. 8 and 10 or 32 (and 12).
- subroutine derivatives(ps, ctl, mt, nl, gl)
+ !> All time derivatives of the state at time t [us]: neighbours, eq. 7 or 1, EOS, eqs. 8 and 10
+ !! or 32 (and 12).
+ subroutine derivatives(ps, ctl, mt, nl, gl, t)
   type(particle_state), intent(inout) :: ps
   type(run_controls), intent(in) :: ctl
   type(material_table), intent(in) :: mt
   type(neighbour_list), intent(inout) :: nl
   type(ghost_list), intent(inout) :: gl      !< ghost particles of the boundary planes
-  real(dp), allocatable :: gradv(:,:,:), bmat(:,:,:), rart(:,:), coef(:,:,:), coefe(:,:,:)
+  real(dp), intent(in) :: t
+  real(dp), allocatable :: gradv(:,:,:), bmat(:,:,:), rart(:,:), coef(:,:,:), coefe(:,:,:), mw(:)
   integer, allocatable :: order_used(:), mls_flag(:), flage(:)
   type(force_cache) :: cache
   type(viscosity_params) :: visc
@@ -67,19 +72,21 @@ contains
    mls_flag = merge(1, 0, mt%method_id(ps%mat + 1) == code_method_mls)
   endif
   all_mls = any_mls .and. all(mls_flag == 1)
-  ! 1 neighbours
-  call update_neighbours(nl, ps%n, ctl%ndim, ps%x, ps%h, ps%x0, ps%h0, ctl%planes, gl)
+  ! 1 neighbours, and the masses of the pair sums
+  allocate(mw(ps%n))
+  call weighted_masses(ctl%geometry, ctl%ndim, ps%n, ps%x, ps%m, mw)
+  call update_neighbours(nl, ps%n, ctl%ndim, ps%x, ps%h, ps%x0, ps%h0, ctl%planes, t, gl)
   ! 2 pass 1: the velocity gradient moves into the force pass when no switch or correction
   ! needs it first: for SPH that is one pair pass when the densities are evolved, for MLS
   ! two (A_i, then the forces).
   fused = .not. ctl%balsara .and. ctl%method /= method_stress_difference .and. &
           (.not. summation .or. all_mls)
   if (.not. (fused .or. all_mls)) &
-   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, ps%h, ps%m, nl%start, nl%list, gl, &
+   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, ps%h, mw, nl%start, nl%list, gl, &
                    summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat)
   order_used = -1
   if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, ps%h, &
-                                   ps%m, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
+                                   mw, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
                                    .not. fused, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, &
                                    gradv, coef, order_used)
   if (any_mls .and. ctl%has_mls) ps%mls_order = order_used
@@ -92,7 +99,7 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, ps%h, ps%m, ps%rho, &
+  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, ps%h, mw, ps%rho, &
                          ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, gl, cache)
   if (any_mls) then
    ! the ghosts' coefficients and methods are their sources', seen through the boundary
@@ -112,15 +119,18 @@ contains
                    ps%nneigh, gradv)
   endif
   ! 5 after the pair pass
-  if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &
-                                          mt%strength_id, mt%strength_par, ps%rho, ps%p, &
-                                          ps%e, ps%s, gradv, ps%dsdt)
-  if (any(ctl%gravity /= 0.0_dp)) call add_gravity(ps%n, ctl%gravity, ps%a)
   if (ctl%h_mode == h_mode_rate) then
    ps%dhdt = (ps%h/ctl%ndim)*ps%divv
   else
    ps%dhdt = 0.0_dp
   endif
+  if (ctl%geometry /= geometry_cartesian) &
+   call hoop_terms(ctl%geometry, ctl%ndim, ps%n, ns, ps%x, ps%v, ps%h, ps%rho, ps%p, ps%s, &
+                   ps%divv, ps%drhodt, ps%a, ps%dedt, gradv)
+  if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &
+                                          mt%strength_id, mt%strength_par, ps%rho, ps%p, &
+                                          ps%e, ps%s, gradv, ps%dsdt)
+  if (any(ctl%gravity /= 0.0_dp)) call add_gravity(ps%n, ctl%gravity, ps%a)
  end subroutine derivatives
 
  !> Pressure from the EOS and the signal speed: bulk, or longitudinal with strength.

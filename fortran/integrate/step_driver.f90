@@ -7,7 +7,7 @@ module step_driver
                       status_time_step_collapse, vote_courant
  use sph_state, only: particle_state, run_controls, material_table
  use neigh_cells, only: neighbour_list
- use bnd_ghosts, only: ghost_list
+ use bnd_ghosts, only: ghost_list, enforce_planes, plane_none
  use step_derivs, only: derivatives, pressure_and_speed
  use step_leapfrog, only: kick_drift, kick, half_step
  use step_timestep, only: timestep, first_bad
@@ -18,18 +18,19 @@ module step_driver
 
 contains
 
- !> Derivatives of the state, the next dt, what limits it, and the first bad particle
- !! (bad = its 1-based index times 1000 plus the failed check code; 0: none).
- subroutine step_derivatives_and_dt(ps, ctl, mt, dt, limiter, bad, check)
+ !> Derivatives of the state at time t [us], the next dt, what limits it, and the first bad
+ !! particle (bad = its 1-based index times 1000 plus the failed check code; 0: none).
+ subroutine step_derivatives_and_dt(ps, ctl, mt, t, dt, limiter, bad, check)
   type(particle_state), intent(inout) :: ps
   type(run_controls), intent(in) :: ctl
   type(material_table), intent(in) :: mt
+  real(dp), intent(in) :: t
   real(dp), intent(out) :: dt
   integer, intent(out) :: limiter, bad, check
   type(neighbour_list) :: nl
   type(ghost_list) :: gl
   nl%skin = ctl%skin
-  call derivatives(ps, ctl, mt, nl, gl)
+  call derivatives(ps, ctl, mt, nl, gl, t)
   call timestep(ps, ctl, dt, limiter)
   call first_bad(ps, ctl, bad, check)
  end subroutine step_derivatives_and_dt
@@ -47,10 +48,11 @@ contains
   type(neighbour_list) :: nl
   type(ghost_list) :: gl
   type(half_step) :: hs
-  real(dp) :: dtu
-  logical :: last
+  real(dp) :: dtu, tnew
+  logical :: last, planes
 
   nl%skin = ctl%skin
+  planes = any(nint(ctl%planes(1::4)) /= plane_none)
   builds = 0
   nsteps = 0
   status = status_done
@@ -67,14 +69,16 @@ contains
    endif
    last = t + dt >= t_end
    dtu = merge(t_end - t, dt, last)
+   tnew = merge(t_end, t + dtu, last)
    call kick_drift(ps, ctl, mt, dtu, hs)
-   call derivatives(ps, ctl, mt, nl, gl)
+   call derivatives(ps, ctl, mt, nl, gl, tnew)
    call kick(ps, ctl, mt, dtu, hs)
    if (ctl%smoothing_alpha > 0.0_dp) &
     call conservative_smoothing(ps%n, ctl%ndim, size(ps%s, 2), ctl%smoothing_alpha, ps%x, &
                                 ps%m, ps%rho, ps%h, ps%mat, nl%start, nl%list, gl, ps%v, &
                                 ps%e, ps%s)
-   t = merge(t_end, t + dtu, last)
+   if (planes) call enforce_planes(ctl%planes, tnew, ps%n, ps%x, ps%v, ps%a)
+   t = tnew
    nsteps = nsteps + 1
    call timestep(ps, ctl, dt, limiter)
    call first_bad(ps, ctl, bad, check)

@@ -4,7 +4,8 @@
 !!   v^{n+1} = v^{n+1/2} + dt/2 a^{n+1},
 !! and the same half kicks for every (value, rate) pair the packages declare (e, and rho
 !! with the continuity equation, h with dh/dt = (h/d) div v, ...; sph_state's kick list).
-!! With h from the density, h = eta (m/rho)^(1/d) is set after the second kick.
+!! With h from the density, h = eta (m'/rho)^(1/d) is set after the second kick (m' = m, or
+!! m / w(r) in a curvilinear geometry: the volume in the plane of the coordinates).
 !! Non-linear updates are the packages' own half kicks, called before the generic ones so
 !! that they see the state the kick starts from: with strength, S gets the half kicks with
 !! dS/dt of eq. 12 (the forces see the predicted S), each followed by the von Mises
@@ -20,6 +21,7 @@ module step_leapfrog
  use sph_state, only: particle_state, run_controls, material_table, kick_pair, n_kicks, &
                       kick_v, bind_kicks
  use strength, only: plastic_update
+ use geom_hoop, only: areal_mass
  implicit none
  private
  public :: kick_drift, kick, half_step
@@ -95,7 +97,7 @@ contains
    !$omp shared(ctl, dinv, ps)
    !GCC$ novector
    do i = 1, ps%n
-    ps%h(i) = ctl%h_factor*(ps%m(i)/ps%rho(i))**dinv
+    ps%h(i) = ctl%h_factor*(areal_mass(ctl%geometry, ctl%ndim, ps%m(i), ps%x(:,i))/ps%rho(i))**dinv
    enddo
    !$omp end parallel do
   endif

@@ -2,11 +2,14 @@
 !!
 !! Every package votes on the step with a named reason (sph_codes' vote_* codes; the caller
 !! reports which one limited it): hydrodynamics with the Courant limit h_i / vsig_i and the
-!! acceleration limit sqrt(h_i / |a_i|); dt = cfl min over votes and particles.  The check
+!! acceleration limit sqrt(h_i / |a_i|), a curvilinear geometry with the axis limit (no particle
+!! closer to the axis than its step); dt = cfl min over votes and particles.  The check
 !! is the generated one of the declared fields (finite, positive) and the domain box.
 module step_timestep
  use sph_kinds, only: dp, min_parallel
- use sph_codes, only: vote_courant, vote_acceleration, check_domain
+ use sph_codes, only: vote_courant, vote_acceleration, vote_axis, n_votes, check_domain, &
+                      geometry_cartesian
+ use geom_hoop, only: axis_timestep
  use sph_state, only: particle_state, run_controls, state_check
  implicit none
  private
@@ -20,7 +23,7 @@ contains
   type(run_controls), intent(in) :: ctl
   real(dp), intent(out) :: dt
   integer, intent(out) :: limiter
-  real(dp) :: dtc, dta, amag
+  real(dp) :: vote(n_votes), dtc, dta, amag
   integer :: i
 
   dtc = huge(1.0_dp)
@@ -33,9 +36,12 @@ contains
    if (amag > 0.0_dp) dta = min(dta, sqrt(ps%h(i)/amag))
   enddo
   !$omp end parallel do
-  limiter = vote_courant
-  if (dta < dtc) limiter = vote_acceleration
-  dt = ctl%cfl*min(dtc, dta)
+  vote = huge(1.0_dp)
+  vote(vote_courant) = dtc
+  vote(vote_acceleration) = dta
+  if (ctl%geometry /= geometry_cartesian) vote(vote_axis) = axis_timestep(ctl%ndim, ps%n, ps%x, ps%v)
+  limiter = minloc(vote, 1)
+  dt = ctl%cfl*vote(limiter)
  end subroutine timestep
 
  !> The first particle whose state fails a check (0: none), and which check it failed.

@@ -24,7 +24,7 @@
 !! outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
- use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes
+ use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes, moving_planes
  implicit none
  private
  public :: build_neighbours, update_neighbours
@@ -55,19 +55,20 @@ contains
  !! new and the reference still covers (x, h), else from (x, h), which then
  !! becomes the reference.  h0(1) <= 0 marks a reference not yet set.  With boundary
  !! planes the ghosts of the reference are made at the same time (bnd_ghosts) and the list
- !! covers them as neighbours: rows 1 .. n are the particles', columns up to n + gl%n.
- subroutine update_neighbours(nl, n, ndim, x, h, x0, h0, planes, gl)
+ !! covers them as neighbours: rows 1 .. n are the particles', columns up to n + gl%n.  A
+ !! moving wall (whose ghosts move by themselves) makes both anew at every call, at time t [us].
+ subroutine update_neighbours(nl, n, ndim, x, h, x0, h0, planes, t, gl)
   type(neighbour_list), intent(inout) :: nl
   integer, intent(in) :: n, ndim
   real(dp), intent(in) :: x(3,n), h(n)
   real(dp), intent(inout) :: x0(3,n), h0(n)
-  real(dp), intent(in) :: planes(3, max_planes)
+  real(dp), intent(in) :: planes(4, max_planes), t
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
   logical :: valid
   integer :: i, nt
 
-  valid = h0(1) > 0.0_dp
+  valid = h0(1) > 0.0_dp .and. .not. moving_planes(planes)
   if (valid) then
    !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
    !$omp shared(h, h0, n, nl, x, x0)
@@ -81,7 +82,7 @@ contains
    x0 = x
    h0 = h
   endif
-  call make_ghosts(planes, n, x0, h0, 1.0_dp + nl%skin, gl)
+  call make_ghosts(planes, t, n, x0, h0, 1.0_dp + nl%skin, gl)
   nt = n + gl%n
   if (allocated(nl%start)) then
    if (size(nl%start) /= nt + 1) deallocate(nl%start, nl%count)

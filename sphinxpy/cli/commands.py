@@ -84,7 +84,8 @@ def cmd_check(args) -> int:
     n = sum(bp.x.shape[0] for _, bp in parts)
     print(f"deck        {deck.path}")
     print(f"title       {deck.section('title').label}")
-    print(f"geometry    {deck.ndim}d, method {deck.section('method').label}")
+    print(f"geometry    {deck.section('geometry')['dimension']}, method "
+          f"{deck.section('method').label}")
     print(f"particles   {n}  ({len(deck.bodies)} bodies, {len(mats)} materials)")
     print("\n".join(body_lines))
     for name, eos, model in zip(mats.names, mats.models("eos"), mats.models("strength")):

@@ -17,6 +17,7 @@ from sphinxpy.keywords import (  # noqa: F401  (re-exported)
 from sphinxpy.io.keywords import OUTPUT, TRACER
 from sphinxpy.materials.library import PRESETS
 from sphinxpy.physics import PACKAGES
+from sphinxpy.physics.geometry import GEOMETRIES
 
 TITLE = Section(
     "title", "Run title, printed in output files (rest of the line, case kept).",
@@ -29,9 +30,13 @@ UNITS = Section(
                      "or cgs (cm, g, s).", default="cm-g-us", choices=("cm-g-us", "si", "cgs")))
 
 GEOMETRY = Section(
-    "geometry", "Number of space dimensions.", required=True, frozen=True,
-    positional=Param("dimension", "choice", "1d, 2d or 3d Cartesian.",
-                     choices=("1d", "2d", "3d"), required=True, example="3d"))
+    "geometry", "Number of space dimensions and the symmetry of the problem.", required=True,
+    frozen=True,
+    positional=Param("dimension", "choice", "1d, 2d or 3d Cartesian; 1d-cylindrical or "
+                     "1d-spherical (x is the radius; particles are cylindrical or spherical "
+                     "shells); rz, 2D axisymmetric (x is the axial coordinate z, y the radius r "
+                     ">= 0; particles are rings). See docs/geometry.md.",
+                     choices=tuple(GEOMETRIES), required=True, example="3d"))
 
 PRESET = Param("preset", "choice", "Named material of sphinxpy/materials/library.py: every "
                "keyword not given is taken from it (explicit values win).",

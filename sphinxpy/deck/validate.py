@@ -27,6 +27,7 @@ from sphinxpy.deck.syntax import (  # noqa: F401  (DeckError re-exported)
     labels_of, read_text, section_of, split_pairs, statements, suggest)
 from sphinxpy.deck.schema import SECTIONS, applies
 from sphinxpy.keywords import CORE_INT
+from sphinxpy.physics.geometry import GEOMETRIES
 
 _LABEL = re.compile(r"[a-z_][a-z0-9_.+-]*")
 _NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
@@ -165,7 +166,7 @@ def _default(param, ndim):
 
 # ---------------------------------------------------------------- validation
 
-_NDIM = {"1d": 1, "2d": 2, "3d": 3}
+_NDIM = {name: ndim for name, (ndim, _) in GEOMETRIES.items()}
 
 
 def _head(raw, site, ctx):

@@ -7,13 +7,14 @@ and the generated Fortran binding (:mod:`sphinxpy.physics.codegen`) follow from 
 arguments of the generated binding).  A new package adds one line here.
 """
 
-from sphinxpy.physics import (artificial_stress, boundary, eos, gravity, hydro, method,
-                              smoothing, strength, viscosity)
+from sphinxpy.physics import (artificial_stress, boundary, eos, geometry, gravity, hydro,
+                              method, smoothing, strength, viscosity)
 from sphinxpy.physics.registry import Layout
 
 PACKAGES = (
     method.PACKAGE,
     hydro.PACKAGE,
+    geometry.PACKAGE,
     boundary.PACKAGE,
     viscosity.PACKAGE,
     artificial_stress.PACKAGE,

@@ -318,10 +318,12 @@ def _api(lay: Layout) -> str:
             "!! numpy arrays (Fortran-ordered views, no copies), bound to the core's types here.\n"
             "!! Thread safety: no DATA, SAVE, COMMON or module state; the GIL is released.\n")
     deriv = _api_routine(
-        lay, "derivatives", "Every time derivative of the state (one evaluation) and the next dt.",
-        ["dt", "limiter", "bad", "failed_check"],
-        [" double precision, intent(out) :: dt", " integer, intent(out) :: limiter, bad, failed_check"],
-        "call step_derivatives_and_dt(ps, ctl, mt, dt, limiter, bad, failed_check)",
+        lay, "derivatives", "Every time derivative of the state at time t (one evaluation) and the "
+        "next dt.",
+        ["t", "dt", "limiter", "bad", "failed_check"],
+        [" double precision, intent(in) :: t", " double precision, intent(out) :: dt",
+         " integer, intent(out) :: limiter, bad, failed_check"],
+        "call step_derivatives_and_dt(ps, ctl, mt, t, dt, limiter, bad, failed_check)",
         "use step_driver, only: step_derivatives_and_dt")
     adv = _api_routine(
         lay, "advance", "Leapfrog steps from t to t_end (at most max_steps); new t, next dt, status.",

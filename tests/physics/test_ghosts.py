@@ -13,7 +13,7 @@ import pytest
 from sphinxpy import core
 from sphinxpy.deck import DeckError, parse_deck_text
 from sphinxpy.materials import MaterialTable
-from sphinxpy.physics.boundary import MAX_PLANES
+from sphinxpy.physics.boundary import MAX_PLANES, PER_PLANE
 from sphinxpy.state import ParticleState
 
 MATS = MaterialTable(["m"], [{"gamma": 1.4, "shear": 0.3, "yield": 0.05}], eos=["ideal-gas"],
@@ -23,10 +23,12 @@ TOL = 1e-9
 
 
 def planes(*specs):
-    """The planes control: (kind, axis, position) of each given plane, the rest none."""
-    out = [0.0] * (3 * MAX_PLANES)
+    """The planes control: (kind, axis, a, b) of each given plane (b = 0 if not given), the
+    rest none."""
+    out = [0.0] * (PER_PLANE * MAX_PLANES)
     for k, spec in enumerate(specs):
-        out[3 * k:3 * k + 3] = spec
+        spec = tuple(spec) + (0.0,) * (PER_PLANE - len(spec))
+        out[PER_PLANE * k:PER_PLANE * (k + 1)] = spec
     return tuple(out)
 
 
@@ -127,7 +129,7 @@ boundary reflect  axis = {axis}  position = 0
 
 def test_deck_boundary_reaches_the_controls():
     deck = parse_deck_text(DECK.format(axis="y"), filename="b.deck")
-    assert core.Controls.from_deck(deck).planes[:3] == (1, 2, 0.0)
+    assert core.Controls.from_deck(deck).planes[:4] == (1, 2, 0.0, 0.0)
     with pytest.raises(DeckError, match="axis = z in a 2d deck"):
         core.Controls.from_deck(parse_deck_text(DECK.format(axis="z"), filename="b.deck"))
 
