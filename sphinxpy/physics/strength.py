@@ -15,7 +15,7 @@ import numpy as np
 from sphinxpy.keywords import NON_NEGATIVE, POSITIVE, Param
 from sphinxpy.errors import DeckError
 from sphinxpy.physics.registry import Family, Field, Model, Package
-from sphinxpy.tensors import von_mises
+from sphinxpy.tensors import principal_values, total_stress, von_mises
 
 _CONST_SHEAR = {"strength": ("epp", "johnson-cook", "bodner-partom")}
 _JC = {"strength": ("johnson-cook",)}
@@ -133,14 +133,29 @@ def temperature(materials, mat: np.ndarray, e: np.ndarray) -> np.ndarray:
 
 
 def _outputs(state, materials):
-    fields = {"von_mises": von_mises(state.s)}
+    """Derived VTK fields: the von Mises stress sqrt(3 J), the total stress
+    sigma = -p I + S with its principal values (largest first), the temperature of the
+    thermal models (NaN for other materials)."""
+    sigma = total_stress(state.p, state.s)
+    fields = {"von_mises": von_mises(state.s), "stress": sigma,
+              "principal_stress": principal_values(sigma)}
     if any(FAMILY.by_name[m].thermal for m in materials.models("strength")):
         fields["temperature"] = temperature(materials, state.mat, state.e)
     return fields
 
 
+#: Per model, the (yield stress, shear modulus) keywords compared by :func:`_check`.
+_YIELD_AND_SHEAR = {"epp": ("yield", "shear"), "johnson-cook": ("jc_a", "shear"),
+                    "steinberg-guinan": ("sg_y0", "sg_g0")}
+
+
 def _check(deck):
-    """A strength model's constants that the material's EOS must define (rho0 of SG)."""
+    """A strength model's constants that the material's EOS must define (rho0 of SG), a
+    Johnson-Cook melt temperature above room temperature, and a warning for a yield stress
+    above the shear modulus."""
+    import warnings
+
+    from sphinxpy.errors import SetupWarning
     from sphinxpy.physics.eos import FAMILY as EOS
     for label, st in deck.materials.items():
         model = FAMILY.by_name[st["strength"]]
@@ -151,6 +166,18 @@ def _check(deck):
                             f"{', '.join(needs)}, which eos = {st['eos']} does not define",
                             st.file, st.line, "strength",
                             "use eos = gruneisen or tillotson (they give rho0)")
+        if model.name == "johnson-cook" and not st["t_melt"] > st["t_room"]:
+            raise DeckError(f"material {label}: t_melt = {st['t_melt']:g} K must exceed "
+                            f"t_room = {st['t_room']:g} K (Johnson-Cook's T* = (T - t_room)"
+                            "/(t_melt - t_room))", *st.site_of("t_melt"), "t_melt",
+                            "give the melt temperature in K (e.g. t_melt = 1356 K)")
+        yield_key, shear_key = _YIELD_AND_SHEAR.get(model.name, (None, None))
+        if yield_key and st[yield_key] > st[shear_key]:
+            warnings.warn(f"material {label}: {yield_key} = {100 * st[yield_key]:.4g} GPa "
+                          f"exceeds the shear modulus {shear_key} = {100 * st[shear_key]:.4g} "
+                          f"GPa, so it yields only at shear strains above "
+                          f"{st[yield_key] / st[shear_key]:.2g} (metals yield near 1e-3); "
+                          "check the units of both", SetupWarning, stacklevel=2)
 
 
 PACKAGE = Package(
@@ -177,6 +204,8 @@ PACKAGE = Package(
     optional=True,
     active=lambda deck, materials: has_strength(deck),
     outputs=_outputs,
+    output_dimensions=(("von_mises", "pressure"), ("stress", "pressure"),
+                       ("principal_stress", "pressure"), ("temperature", "temperature")),
     check=_check,
     scratch_bytes=lambda ndim, controls: 8 * (9 + 6 + 2),   # velocity gradient, half kicks
 )
