@@ -94,7 +94,7 @@ module sph_codes
  ! time-step votes (the limiter reported)
  integer, parameter :: vote_courant = 1
  integer, parameter :: vote_acceleration = 2
- integer, parameter :: vote_axis = 3
+ integer, parameter :: vote_hoop = 3
  integer, parameter :: n_votes = 3
  ! per-particle checks (0: the particle is fine)
  integer, parameter :: check_x = 1   !< x finite

@@ -30,17 +30,20 @@ module pair_cache
   real(dp), allocatable :: srho2(:,:)   !< S_j/rho_j^2 (6, j), with strength
   real(dp), allocatable :: rart(:,:)    !< artificial stress R_j (6, j) [cm^5/(g us^2)]
   real(dp), allocatable :: spacing(:)   !< (m_j/rho_j)^(1/d) [cm], with the artificial stress
+  real(dp), allocatable :: w(:)         !< ring weight w_j, in a curvilinear geometry (geom_hoop)
  end type force_cache
 
 contains
 
- !> The force pass's neighbour data of n particles (strength: ns = n; art: nr = n).
- subroutine build_force_cache(n, ndim, ns, nr, balsara, with_p, x, v, h, m, rho, p, cs, divv, &
-                              curlv, s, rart, gl, cache)
-  integer, intent(in) :: n, ndim, ns, nr
+ !> The force pass's neighbour data of n particles (strength: ns = n; art: nr = n; ring
+ !! weights w of a curvilinear geometry: nw = n, and the masses m are then m / w).
+ subroutine build_force_cache(n, ndim, ns, nr, nw, balsara, with_p, x, v, h, m, w, rho, p, cs, &
+                              divv, curlv, s, rart, gl, cache)
+  integer, intent(in) :: n, ndim, ns, nr, nw
   logical, intent(in) :: balsara
   logical, intent(in) :: with_p          !< keep the row c_p (the passes that read P itself)
-  real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n), rho(n), p(n), cs(n), divv(n), curlv(n)
+  real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n), w(nw), rho(n), p(n), cs(n), divv(n), &
+                          curlv(n)
   real(dp), intent(in) :: s(6,ns), rart(6,nr)
   type(ghost_list), intent(in) :: gl      !< ghosts: columns n+1 .. n+gl%n
   type(force_cache), intent(out) :: cache
@@ -51,6 +54,11 @@ contains
   if (ns == n) allocate(cache%s(6,nt), cache%srho2(6,nt))
   if (nr == n) allocate(cache%rart(6,nt), cache%spacing(nt))
   if (nr == n) cache%spacing(1:n) = (m/rho)**(1.0_dp/ndim)
+  if (nw == n) then
+   allocate(cache%w(nt))
+   cache%w(1:n) = w
+   if (gl%n > 0) cache%w(n+1:nt) = w(gl%src)
+  endif
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp shared(n, ns, nr, balsara, with_p, x, v, h, m, rho, p, cs, divv, curlv, s, rart, cache)
   do i = 1, n

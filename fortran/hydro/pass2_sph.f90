@@ -17,6 +17,12 @@
 !! f_ij = W(r_ij, h_ij)/W(dx_ij, h_ij) with the mean spacing dx_ij of the pair
 !! (sph_artificial_stress's pair_factor), which keeps the exact conservation.
 !!
+!! Curvilinear geometry (cache%w allocated: the masses of the cache are m' = m / w, geom_hoop):
+!! the viscous term of a pair is weighted by (w_i + w_j) / (2 w_i), so that it conserves the
+!! true momentum and energy, and the part of the pressure and stress work that the weights leave
+!! over at i's velocity is booked as i's heat (geom_hoop's pair_hoop_heat: the hoop heating), so
+!! that the total energy sum_i m_i (e_i + v_i^2/2) is conserved as well.
+!!
 !! Fused mode (continuity density without the Balsara switch, where nothing of this pass
 !! depends on pass 1): the same loop also forms what pass 1 would, the velocity gradient with
 !! the volumes m_j/rho_j of eq. 11, so div v, the density rate (eq. 1), |curl v|, the neighbour
@@ -30,6 +36,7 @@ module pass2_sph
  use sph_artificial_stress, only: pair_factor, art_pair_terms
  use sph_kinematics, only: velocity_rates
  use utils_tensor, only: voigt_dot
+ use geom_hoop, only: pair_hoop_heat
  implicit none
  private
  public :: forces_sph
@@ -52,16 +59,19 @@ contains
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused (strength)
   real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), ri(6), &
-              r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij
+              r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij, &
+              tj(3), heat
   integer(i8) :: k
   integer :: i, j, c, nn
+  logical :: curvilinear
 
   sigma = kernel_norm(ndim)
+  curvilinear = allocated(cache%w)
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, sigma, a, dedt) &
-  !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv) &
+  !$omp shared(curvilinear, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &
-  !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij, ri)
+  !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij, ri, tj, heat)
   do i = 1, n
    pri = cache%hot(c_prho2,i)
    sgi = 0.0_dp
@@ -71,6 +81,7 @@ contains
    dei = 0.0_dp
    mumax = 0.0_dp
    gv = 0.0_dp
+   heat = 0.0_dp
    nn = 0
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
@@ -94,9 +105,11 @@ contains
                         cache%hot(c_fbal,i), cache%hot(c_fbal,j), cache%hot(c_rho,i), &
                         cache%hot(c_rho,j), pij, muabs)
     mumax = max(mumax, muabs)
-    if (art) call art_pair_terms(mj*pair_factor(cache%spacing(i), cache%spacing(j), &
-                                                r2*rinv*hinv, hinv, nexp), &
-                                 ri, cache%rart(:,j), gw, dv, ai, dei)
+    if (curvilinear) pij = pij*0.5_dp*(cache%w(i) + cache%w(j))/cache%w(i)
+    if (art) then
+     fij = mj*pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
+     call art_pair_terms(fij, ri, cache%rart(:,j), gw, dv, ai, dei)
+    endif
     prij = pri + cache%hot(c_prho2,j) + pij
     ai = ai - mj*prij*gw
     dei = dei + mj*(pri + 0.5_dp*pij)*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
@@ -106,6 +119,12 @@ contains
      tg = voigt_dot(sgi, gw)
      dei = dei - mj*(dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
     endif
+    if (curvilinear) then      ! the j-side forces at v_i, for the hoop heat
+     tj = -(mj*cache%hot(c_prho2,j))*gw
+     if (strength) tj = tj + mj*voigt_dot(cache%srho2(:,j), gw)
+     if (art) tj = tj + fij*voigt_dot(cache%rart(:,j), gw)
+     heat = heat + pair_hoop_heat(cache%w(i), cache%w(j), cache%hot(c_v:c_v+2,i), tj)
+    endif
    enddo
    if (fused) then
     nneigh(i) = nn
@@ -113,7 +132,7 @@ contains
     if (strength) gradv(:,:,i) = -gv
    endif
    a(:,i) = ai
-   dedt(i) = dei
+   dedt(i) = dei - heat
    vsig(i) = cache%hot(c_cs,i) + 1.2_dp*(visc%alpha*cache%hot(c_cs,i) + visc%beta*mumax)
   enddo
   !$omp end parallel do

@@ -47,7 +47,8 @@ contains
   type(neighbour_list), intent(inout) :: nl
   type(ghost_list), intent(inout) :: gl      !< ghost particles of the boundary planes
   real(dp), intent(in) :: t
-  real(dp), allocatable :: gradv(:,:,:), bmat(:,:,:), rart(:,:), coef(:,:,:), coefe(:,:,:), mw(:)
+  real(dp), allocatable :: gradv(:,:,:), bmat(:,:,:), rart(:,:), coef(:,:,:), coefe(:,:,:), mw(:), &
+                          wt(:)
   integer, allocatable :: order_used(:), mls_flag(:), flage(:)
   type(force_cache) :: cache
   type(viscosity_params) :: visc
@@ -73,8 +74,8 @@ contains
   endif
   all_mls = any_mls .and. all(mls_flag == 1)
   ! 1 neighbours, and the masses of the pair sums
-  allocate(mw(ps%n))
-  call weighted_masses(ctl%geometry, ctl%ndim, ps%n, ps%x, ps%m, mw)
+  allocate(mw(ps%n), wt(ps%n))
+  call weighted_masses(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ps%x, ps%h, ps%m, mw, wt)
   call update_neighbours(nl, ps%n, ctl%ndim, ps%x, ps%h, ps%x0, ps%h0, ctl%planes, t, gl)
   ! 2 pass 1: the velocity gradient moves into the force pass when no switch or correction
   ! needs it first: for SPH that is one pair pass when the densities are evolved, for MLS
@@ -99,9 +100,11 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, &
-                         any_mls .or. ctl%method == method_stress_difference, ps%x, ps%v, ps%h, &
-                         mw, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, gl, cache)
+  call build_force_cache(ps%n, ctl%ndim, ns, nr, &
+                         merge(ps%n, 0, ctl%geometry /= geometry_cartesian), ctl%balsara, &
+                         any_mls .or. ctl%method == method_stress_difference, ps%x, &
+                         ps%v, ps%h, mw, wt, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, &
+                         gl, cache)
   if (any_mls) then
    ! the ghosts' coefficients and methods are their sources', seen through the boundary
    allocate(coefe(0:3,mb,ps%n+gl%n), flage(ps%n+gl%n))
@@ -126,8 +129,8 @@ contains
    ps%dhdt = 0.0_dp
   endif
   if (ctl%geometry /= geometry_cartesian) &
-   call hoop_terms(ctl%geometry, ctl%ndim, ps%n, ns, ps%x, ps%v, ps%h, ps%rho, ps%p, ps%s, &
-                   ps%divv, ps%drhodt, ps%a, ps%dedt, gradv)
+   call hoop_terms(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ns, ps%x, ps%v, ps%h, ps%rho, &
+                   ps%s, ps%divv, ps%drhodt, ps%a, ps%dedt, gradv)
   if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &
                                           mt%strength_id, mt%strength_par, ps%rho, ps%p, &
                                           ps%e, ps%s, gradv, ps%dsdt)

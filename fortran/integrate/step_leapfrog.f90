@@ -97,7 +97,8 @@ contains
    !$omp shared(ctl, dinv, ps)
    !GCC$ novector
    do i = 1, ps%n
-    ps%h(i) = ctl%h_factor*(areal_mass(ctl%geometry, ctl%ndim, ps%m(i), ps%x(:,i))/ps%rho(i))**dinv
+    ps%h(i) = ctl%h_factor*(areal_mass(ctl%geometry, ctl%ndim, ctl%h_factor, ps%m(i), &
+                                       ps%x(:,i), ps%h(i))/ps%rho(i))**dinv
    enddo
    !$omp end parallel do
   endif

@@ -2,14 +2,15 @@
 !!
 !! Every package votes on the step with a named reason (sph_codes' vote_* codes; the caller
 !! reports which one limited it): hydrodynamics with the Courant limit h_i / vsig_i and the
-!! acceleration limit sqrt(h_i / |a_i|), a curvilinear geometry with the axis limit (no particle
-!! closer to the axis than its step); dt = cfl min over votes and particles.  The check
+!! acceleration limit sqrt(h_i / |a_i|), a curvilinear geometry with the hoop limit (the weight
+!! of no ring or shell changes by more than cfl of itself, geom_hoop); dt = cfl min over votes
+!! and particles.  The check
 !! is the generated one of the declared fields (finite, positive) and the domain box.
 module step_timestep
  use sph_kinds, only: dp, min_parallel
- use sph_codes, only: vote_courant, vote_acceleration, vote_axis, n_votes, check_domain, &
+ use sph_codes, only: vote_courant, vote_acceleration, vote_hoop, n_votes, check_domain, &
                       geometry_cartesian
- use geom_hoop, only: axis_timestep
+ use geom_hoop, only: hoop_timestep
  use sph_state, only: particle_state, run_controls, state_check
  implicit none
  private
@@ -39,7 +40,8 @@ contains
   vote = huge(1.0_dp)
   vote(vote_courant) = dtc
   vote(vote_acceleration) = dta
-  if (ctl%geometry /= geometry_cartesian) vote(vote_axis) = axis_timestep(ctl%ndim, ps%n, ps%x, ps%v)
+  if (ctl%geometry /= geometry_cartesian) &
+   vote(vote_hoop) = hoop_timestep(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ps%x, ps%v, ps%h)
   limiter = minloc(vote, 1)
   dt = ctl%cfl*vote(limiter)
  end subroutine timestep

@@ -12,7 +12,8 @@ import numpy as np
 from sphinxpy.bodies import rotations
 from sphinxpy.bodies.shapes import Ball, Box, Cone, Cylinder, Frame, Primitive, Rod, Shell
 
-__all__ = ["body_error", "check_statement", "shape_of", "spin_vector", "translation"]
+__all__ = ["body_error", "check_statement", "radial_velocity", "shape_of", "spin_vector",
+           "translation"]
 
 #: Keywords that need at least this deck dimension.
 _MIN_NDIM = {"rotation": 2, "spin": 2, "spin_center": 2, "rotation_axis": 3, "euler": 3,
@@ -39,7 +40,8 @@ def check_statement(stmt, ndim: int) -> None:
     if _given(stmt, "rotation") and _given(stmt, "euler"):
         raise body_error(stmt, "euler", "give 'rotation' or 'euler', not both")
     for name, needs in (("rotation_axis", "rotation"), ("spin_axis", "spin"),
-                        ("spin_center", "spin"), ("angle", "speed"), ("elevation", "speed")):
+                        ("spin_center", "spin"), ("angle", "speed"), ("elevation", "speed"),
+                        ("radial_center", "radial_velocity")):
         if _given(stmt, name) and not _given(stmt, needs):
             raise body_error(stmt, name, f"'{name}' without '{needs}'")
     if _given(stmt, "seed") and stmt["lattice"] != "packed":
@@ -122,3 +124,21 @@ def spin_vector(stmt, ndim: int):
     if ndim == 3 and _given(stmt, "spin_axis"):
         axis = stmt["spin_axis"] / np.linalg.norm(stmt["spin_axis"])
     return stmt["spin"] * axis
+
+
+def radial_velocity(stmt, ndim: int, x: np.ndarray):
+    """Velocity (n, 3) [cm/us] of ``radial_velocity`` at positions x (n, 3) [cm]: that speed
+    along (x - c)/|x - c| from ``radial_center`` (default the body's ``center``, a box's lower
+    corner), zero at c; None without it."""
+    if not _given(stmt, "radial_velocity"):
+        return None
+    centre = np.zeros(3)
+    if _given(stmt, "radial_center"):
+        centre[:ndim] = stmt["radial_center"]
+    else:
+        centre[:ndim] = stmt["lower"] if stmt.label == "box" else stmt["center"]
+    offset = x - centre
+    distance = np.linalg.norm(offset, axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        direction = np.where(distance > 0.0, offset / distance, 0.0)
+    return stmt["radial_velocity"] * direction

@@ -18,7 +18,12 @@ Steps, per deck:
 5. each body's region (its shape less what later or earlier bodies took) is measured,
    exactly or by quadrature (:mod:`sphinxpy.bodies.csg`), and shared equally among its
    particles, so a body's mass density x volume is exact up to that measure's error;
-6. particles outside the deck's ``domain`` are refused; velocities are set.
+6. particles outside the deck's ``domain`` are refused; velocities are set;
+7. in a curvilinear geometry (1D cylindrical or spherical, RZ) only the particles at radius
+   r > 0 are kept, the rings or shells of the body's solid of revolution
+   (:mod:`sphinxpy.bodies.axisymmetric`);
+8. a body on both sides of a reflecting plane or wall, or outside a periodic pair of faces,
+   is refused (:mod:`sphinxpy.bodies.planes`).
 """
 
 from __future__ import annotations
@@ -29,13 +34,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sphinxpy.bodies.axisymmetric import fold
 from sphinxpy.bodies.csg import Difference, Measure, disjoint, measure
-from sphinxpy.bodies.deck_body import (body_error, check_statement, shape_of, spin_vector,
-                                       translation)
+from sphinxpy.bodies.deck_body import (body_error, check_statement, radial_velocity, shape_of,
+                                       spin_vector, translation)
 from sphinxpy.bodies.lattice import cubic_cell_volume, lattice_points
 from sphinxpy.bodies.packing import packed_points
+from sphinxpy.bodies.planes import check_planes
 from sphinxpy.bodies.shapes import Primitive, Shape
 from sphinxpy.errors import SetupError
+from sphinxpy.physics.geometry import curvilinear
 
 __all__ = ["BodyParticles", "BodyWarning", "DEFAULT_PARTICLE_LIMIT", "body_name",
            "generate", "particle_limit"]
@@ -251,6 +259,9 @@ def _particles(body: _Body, ndim: int) -> BodyParticles:
     if region.value == body.shape.volume(ndim) and stmt["lattice"] == "cubic":
         share = cubic_cell_volume(body.shape, ndim, body.dx) or share   # nothing taken
     velocity = np.tile(translation(stmt, ndim), (x.shape[0], 1))
+    radial = radial_velocity(stmt, ndim, x)
+    if radial is not None:
+        velocity += radial
     omega = spin_vector(stmt, ndim)
     if omega is not None:
         centre = np.zeros(3)
@@ -280,7 +291,8 @@ def generate(deck, empty: bool = False):
     ------
     DeckError
         For a body that cannot be built (at its statement's file and line): too many
-        particles, no lattice point, thinner than dx, outside the domain.
+        particles, no lattice point, thinner than dx, outside the domain, across a boundary
+        plane.
     SetupError
         For a bad SPHINXPY_MAX_PARTICLES.
 
@@ -297,5 +309,8 @@ def generate(deck, empty: bool = False):
         _fill(body, ndim)
     _resolve_overlaps(bodies, ndim)
     _check_domain(deck, bodies)
-    return [(body.stmt, _particles(body, ndim)) for body in bodies
-            if empty or body.points.shape[0] > 0]
+    parts = [(body.stmt, _particles(body, ndim)) for body in bodies
+             if empty or body.points.shape[0] > 0]
+    parts = fold(deck, parts) if curvilinear(deck) else parts
+    check_planes(deck, parts)
+    return parts

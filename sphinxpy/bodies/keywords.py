@@ -113,6 +113,11 @@ BODY = Section(
                      default_doc="+z", example="0.0"),
         vector_param("spin_center", "Centre of the spin.", "length",
                      default_doc="the body's centre of mass", example="0.0"),
+        _real("radial_velocity", "Speed away from radial_center (negative: towards it), added "
+              "to the velocity: a converging or diverging flow (Noh's implosion).", "velocity",
+              example="-1.0"),
+        vector_param("radial_center", "Centre of the radial velocity.", "length",
+                     default_doc="the body's center (a box: its lower corner)", example="0.0"),
     ))
 
 RESOLUTION = Section("resolution", "Particle lattice.", required=True, frozen=True, params=(

@@ -7,6 +7,7 @@ from __future__ import annotations
 import warnings
 
 from sphinxpy.bodies.generate import BodyWarning, generate, particle_limit
+from sphinxpy.physics.geometry import geometry_kind, ring_weight
 
 __all__ = ["body_report", "checked_bodies"]
 
@@ -27,11 +28,15 @@ def body_report(deck, parts, notes=()) -> list[str]:
     Returns
     -------
     list of str
-        ``mass`` is density x the particles' volume [g in 3D, g/cm in 2D, g/cm^2 in 1D];
-        the ratio compares it with density x the exact volume of the body's shape (below 1
-        where overlapping bodies took part of it).
+        ``mass`` is density x the particles' volume [g in 3D, g/cm in 2D, g/cm^2 in 1D;
+        in a curvilinear geometry that of the rings or shells: g, g/cm in 1D cylindrical];
+        the ratio compares it with density x the exact volume of the body's shape (of
+        revolution, by quadrature, in a curvilinear geometry; below 1 where overlapping
+        bodies took part of it).
     """
-    unit = _MASS_UNIT[deck.ndim]
+    kind = geometry_kind(deck)
+    unit = _MASS_UNIT[deck.ndim if kind == "cartesian" else
+                      (2 if kind == "cylindrical" and deck.ndim == 1 else 3)]
     lines = []
     for index, (stmt, bp) in enumerate(parts):
         if stmt["overlap"] == "cut":
@@ -39,7 +44,7 @@ def body_report(deck, parts, notes=()) -> list[str]:
                          f"hole (overlap = cut): removed {bp.removed} particles of earlier "
                          "bodies")
             continue
-        mass = stmt["density"] * float(bp.volume.sum())
+        mass = stmt["density"] * float(bp.volume @ ring_weight(kind, deck.ndim, bp.x, bp.volume))
         ratio = mass / (stmt["density"] * bp.shape_volume)
         line = (f"  body {index + 1:<4} {stmt.label} at {stmt.file}:{stmt.line}, material "
                 f"{stmt['material']}, {stmt['lattice']} dx {bp.dx:g} cm: {bp.x.shape[0]} "

@@ -9,8 +9,8 @@ in the plane of the coordinates with the weighted masses m' = m / w(r), w = 2 pi
 so that sum_j m'_j W_ij is the density; the hoop terms (v_r / r in the strain rate, the
 density and energy rates, the hoop stresses in the momentum equation) are per-particle sources
 after the pair pass (fortran/geometry/geom_hoop.f90).  The axis (or centre) is a reflecting
-plane of ghost particles, made by the boundary package.  The time step keeps every particle
-from moving more than cfl of its distance to the axis in a step (vote ``axis``).
+plane of ghost particles, made by the boundary package.  The time step keeps the weight of every
+ring or shell from changing by more than cfl of itself in a step (vote ``hoop``).
 """
 
 from __future__ import annotations
@@ -38,14 +38,18 @@ def curvilinear(deck) -> bool:
     return geometry_kind(deck) != "cartesian"
 
 
-def ring_weight(kind: str, ndim: int, x: np.ndarray) -> np.ndarray:
-    """w(r) of particles at positions x (n, 3) [cm]: 2 pi r [cm] (cylindrical), 4 pi r^2
-    [cm^2] (spherical) or 1 (Cartesian), r the last coordinate; a particle's mass is its
-    density times its volume (length in 1D, area in 2D) times w."""
+def ring_weight(kind: str, ndim: int, x: np.ndarray, dr=None) -> np.ndarray:
+    """w of particles at positions x (n, 3) [cm]: 2 pi r [cm] (cylindrical), 4 pi (r^2 +
+    dr^2/12) [cm^2] (spherical: the volume of a shell of thickness dr [cm] over dr, exactly)
+    or 1 (Cartesian), r the last coordinate; a particle's mass is its density times its
+    volume (length in 1D, area in 2D) times w.  The core's w (geom_hoop ring_weight) takes
+    dr = h / h_over_dx."""
     if kind == "cartesian":
         return np.ones(x.shape[0])
     r = np.abs(x[:, ndim - 1])
-    return 2.0 * np.pi * r if kind == "cylindrical" else 4.0 * np.pi * r * r
+    if kind == "cylindrical":
+        return 2.0 * np.pi * r
+    return 4.0 * np.pi * (r * r + np.asarray(dr) ** 2 / 12.0)
 
 
 PACKAGE = Package(
@@ -53,7 +57,7 @@ PACKAGE = Package(
     controls=(Control("geometry", "choice", "cartesian", "kind of geometry: cartesian, "
                       "cylindrical (1D cylindrical, RZ: rings about the axis) or spherical "
                       "(1D: shells)", codes=KINDS, from_deck=geometry_kind),),
-    votes=("axis",),
+    votes=("hoop",),
     scratch_bytes=lambda ndim, controls: 8,     # the weighted masses
 )
 

@@ -1,6 +1,7 @@
 """The initial state of a run: the particles of every body with their mass, smoothing
 length, velocity and internal energy, ids in deck order, and the arrays of the packages the
-deck needs."""
+deck needs.  In a curvilinear geometry a particle's mass is that of its ring or shell,
+density x cell volume x w(r) (:func:`sphinxpy.physics.geometry.ring_weight`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from sphinxpy import bodies, probes
 from sphinxpy.errors import DeckError, SetupError, SetupWarning
 from sphinxpy.materials import MaterialTable
 from sphinxpy.physics import active_packages
+from sphinxpy.physics.geometry import geometry_kind, ring_weight
 from sphinxpy.state import ParticleState
 
 __all__ = ["density_notes", "energy_for_pressure", "initial_state"]
@@ -81,6 +83,7 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
     allocated only when the deck needs the package.
     """
     ndim, eta = deck.ndim, deck.section("resolution")["h_over_dx"]
+    kind = geometry_kind(deck)
     for note in density_notes(deck, mats):
         warnings.warn(note, SetupWarning, stacklevel=2)
     parts = bodies.generate(deck, empty=True)
@@ -96,7 +99,7 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
         st.x[sl] = bp.x
         st.v[sl] = bp.velocity
         st.rho[sl] = body["density"]
-        st.m[sl] = body["density"] * bp.volume
+        st.m[sl] = body["density"] * bp.volume * ring_weight(kind, ndim, bp.x, bp.volume)
         st.h[sl] = eta * bp.volume ** (1.0 / ndim)
         st.mat[sl] = mats.index(body["material"])
         st.body[sl] = ibody

@@ -1,0 +1,72 @@
+"""Exact solution of Noh's implosion problem, the reference of the geometry tests.
+
+A cold ideal gas (pressure 0) of density rho0 flows at speed u0 towards the centre (planar:
+a plane, cylindrical: an axis, spherical: a point) from t = 0.  An infinitely strong shock
+leaves the centre at speed D = (gamma - 1) u0 / 2; behind it the gas is at rest at density
+rho0 ((gamma + 1)/(gamma - 1))^j and specific energy u0^2 / 2; ahead of it the gas keeps
+converging, at density rho0 (1 + u0 t / r)^(j - 1), with j = 1, 2, 3 for planar, cylindrical
+and spherical symmetry.  For gamma = 5/3 the shocked densities are 4, 16 and 64 rho0.
+
+Reference: W. F. Noh (1987), "Errors for calculations of strong shocks using an artificial
+viscosity and an artificial heat flux", J. Comput. Phys. 72, 78-120, section 5.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["noh", "shock_radius", "shocked_density"]
+
+_SYMMETRY = {"planar": 1, "cylindrical": 2, "spherical": 3}
+
+
+def _dimension(symmetry: str) -> int:
+    try:
+        return _SYMMETRY[symmetry]
+    except KeyError:
+        raise ValueError(f"symmetry {symmetry!r}; choices: {', '.join(_SYMMETRY)}") from None
+
+
+def shock_radius(t, gamma=5.0 / 3.0, u0=1.0):
+    """Distance of the shock from the centre [cm] at time t [us] (u0 [cm/us])."""
+    return 0.5 * (gamma - 1.0) * u0 * np.asarray(t, dtype=float)
+
+
+def shocked_density(symmetry: str, gamma=5.0 / 3.0, rho0=1.0) -> float:
+    """Density behind the shock [g/cm^3]: rho0 ((gamma + 1)/(gamma - 1))^j."""
+    return rho0 * ((gamma + 1.0) / (gamma - 1.0)) ** _dimension(symmetry)
+
+
+def noh(r, t, symmetry: str, gamma=5.0 / 3.0, rho0=1.0, u0=1.0):
+    """The exact state at distances r [cm] from the centre and time t > 0 [us].
+
+    Parameters
+    ----------
+    r : array_like
+        Distances from the centre (plane, axis or point) [cm], >= 0.
+    t : float
+        Time [us].
+    symmetry : str
+        ``planar``, ``cylindrical`` or ``spherical``.
+    gamma : float
+        Ratio of specific heats.
+    rho0 : float
+        Initial density [g/cm^3].
+    u0 : float
+        Initial inflow speed [cm/us] (> 0, towards the centre).
+
+    Returns
+    -------
+    dict
+        ``rho`` [g/cm^3], ``u`` (radial velocity, negative inward) [cm/us], ``e`` [cm^2/us^2]
+        and ``p`` [Mbar], arrays shaped like r.
+    """
+    j = _dimension(symmetry)
+    r = np.asarray(r, dtype=float)
+    inside = r < shock_radius(t, gamma, u0)
+    with np.errstate(divide="ignore"):
+        ahead = rho0 * (1.0 + u0 * t / np.where(r > 0, r, np.inf)) ** (j - 1)
+    rho = np.where(inside, shocked_density(symmetry, gamma, rho0), ahead)
+    u = np.where(inside, 0.0, -u0)
+    e = np.where(inside, 0.5 * u0 * u0, 0.0)
+    return {"rho": rho, "u": u, "e": e, "p": (gamma - 1.0) * rho * e}
