@@ -66,6 +66,24 @@ class ParticleState:
                 out[f.name] = getattr(self, f.name)
         return out
 
+    def select(self, keep: np.ndarray) -> "ParticleState":
+        """A new state of the particles where the boolean mask ``keep`` (n,) is true, every
+        declared field (ragged ones with their offsets) cut to them; time, step and dt kept."""
+        keep = np.asarray(keep, dtype=bool)
+        out = ParticleState(int(keep.sum()), packages=self.packages)
+        for package, f in self.layout.fields(include_inactive=False):
+            if isinstance(f, Ragged):
+                start, values = getattr(self, f.start), getattr(self, f.name)
+                counts = np.diff(start)
+                owner = np.repeat(np.arange(self.n), counts)
+                setattr(out, f.name, values[keep[owner]].copy())
+                setattr(out, f.start, np.concatenate(([0], np.cumsum(counts[keep]))).astype(
+                    start.dtype))
+            else:
+                setattr(out, f.name, np.ascontiguousarray(getattr(self, f.name)[keep]))
+        out.t, out.dt, out.step = self.t, self.dt, self.step
+        return out
+
     def nbytes(self) -> int:
         """Memory held by the particle arrays [bytes] (placeholders included)."""
         return sum(getattr(self, name).nbytes for name in self.all_names())

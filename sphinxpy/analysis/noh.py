@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["noh", "shock_radius", "shocked_density"]
+__all__ = ["measured_state", "noh", "shock_radius", "shocked_density"]
 
 _SYMMETRY = {"planar": 1, "cylindrical": 2, "spherical": 3}
 
@@ -70,3 +70,44 @@ def noh(r, t, symmetry: str, gamma=5.0 / 3.0, rho0=1.0, u0=1.0):
     u = np.where(inside, 0.0, -u0)
     e = np.where(inside, 0.5 * u0 * u0, 0.0)
     return {"rho": rho, "u": u, "e": e, "p": (gamma - 1.0) * rho * e}
+
+
+def measured_state(r, rho, t, symmetry: str, width, gamma=5.0 / 3.0, rho0=1.0, u0=1.0):
+    """Plateau density and shock radius of a computed Noh implosion.
+
+    Parameters
+    ----------
+    r : array_like
+        Distances of the particles from the centre [cm].
+    rho : array_like
+        Their densities [g/cm^3].
+    t : float
+        Time [us].
+    symmetry : str
+        ``planar``, ``cylindrical`` or ``spherical``.
+    width : float
+        Bin width of the radial profile [cm] (about a particle spacing).
+    gamma, rho0, u0 : float
+        As in :func:`noh`.
+
+    Returns
+    -------
+    dict
+        ``plateau``: mean density [g/cm^3] of the particles at 0.25 R < r < 0.85 R (R the
+        exact shock radius: away from the centre's wall heating and the shock's width);
+        ``shock``: the radius [cm] at which the binned mean density profile first falls below
+        half-way between the exact shocked and pre-shock densities, beyond R / 2.
+    """
+    r, rho = np.asarray(r, dtype=float), np.asarray(rho, dtype=float)
+    radius = float(shock_radius(t, gamma, u0))
+    inside = (r > 0.25 * radius) & (r < 0.85 * radius)
+    edges = np.arange(0.5 * radius, 1.5 * radius + width, width)
+    count, _ = np.histogram(r, edges)
+    total, _ = np.histogram(r, edges, weights=rho)
+    profile = total / np.maximum(count, 1)
+    middle = 0.5 * (edges[1:] + edges[:-1])
+    half = 0.5 * (shocked_density(symmetry, gamma, rho0)
+                  + float(noh(1.001 * radius, t, symmetry, gamma, rho0, u0)["rho"]))
+    k = int(np.flatnonzero((profile < half) & (count > 0))[0])
+    shock = middle[k - 1] + (profile[k - 1] - half) / (profile[k - 1] - profile[k]) * width
+    return {"plateau": float(rho[inside].mean()), "shock": float(shock)}

@@ -127,11 +127,15 @@ RESOLUTION = Section("resolution", "Particle lattice.", required=True, frozen=Tr
 ))
 
 DOMAIN = Section(
-    "domain", "Bounding box of the run: a particle leaving it stops the run "
-    "with a diagnostic and a checkpoint (default: unbounded).",
+    "domain", "Bounding box of the run (default: unbounded) and what happens to a particle "
+    "that leaves it.",
     increasing=(("lower", "upper"),), params=(
         vector_param("lower", "Lower corner of the domain.", "length",
                 example="-10.0"),
         vector_param("upper", "Upper corner of the domain (> lower).", "length",
                 example="10.0"),
+        Param("leave", "choice", "A particle that leaves the box: stop (the run stops with a "
+              "diagnostic and a checkpoint) or remove (it is taken out of the run with its "
+              "mass and energy, which history.csv books as removed_mass and removed_energy).",
+              default="stop", choices=("stop", "remove")),
     ))

@@ -4,7 +4,9 @@
 [us] and what limited it, the particle count, the wall-clock time since the run (or this
 restart of it) began [s], mass [g], momentum [g cm/us], kinetic, internal, package (e.g.
 the gravitational potential energy that a package declares as ``extra_energy``) and total
-energy [g cm^2/us^2], the relative drift of the total energy since t = 0, then the kinetic
+energy [g cm^2/us^2], the relative drift of the total energy since t = 0 (the energy of
+removed particles counted in), the mass [g] and energy [g cm^2/us^2] removed so far with
+particles that left the domain (deck ``domain leave = remove``), then the kinetic
 and internal energy of each material [g cm^2/us^2] (``kinetic_<label>``,
 ``internal_<label>``).
 
@@ -32,8 +34,10 @@ __all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "histo
            "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows"]
 
 HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "particles", "wall", "mass", "px", "py", "pz",
-                   "kinetic", "internal", "package", "total", "energy_drift")
+                   "kinetic", "internal", "package", "total", "energy_drift", "removed_mass",
+                   "removed_energy")
 _SUMS = ("mass", "px", "py", "pz", "kinetic", "internal", "package", "total")
+_REMOVED = ("removed_mass", "removed_energy")
 _TRACER_BASE = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
 _STRESS = tuple(f"sigma_{c}" for c in ("xx", "yy", "zz", "xy", "yz", "xz"))
 
@@ -67,7 +71,8 @@ def history_values(sim) -> dict[str, np.ndarray]:
     st, nmat = sim.state, len(sim.materials)
     d = diagnostics(st, sim.controls)
     speed2 = np.einsum("ij,ij->i", st.v, st.v)
-    return {"sums": np.array([d[k] for k in _SUMS]),
+    return {"sums": np.array([d[k] for k in _SUMS]
+                             + [sim.removed("mass"), sim.removed("energy")]),
             "kinetic": np.bincount(st.mat, 0.5 * st.m * speed2, minlength=nmat),
             "internal": np.bincount(st.mat, st.m * st.e, minlength=nmat)}
 
@@ -76,13 +81,15 @@ def history_row(sim, t: float, values: dict, step: int, wall: float) -> list:
     """One history.csv line: time t [us], the interpolated ``values`` of
     :func:`history_values`, the step count and the wall-clock time [s]."""
     st = sim.state
-    sums = dict(zip(_SUMS, values["sums"]))
+    sums = dict(zip(_SUMS + _REMOVED, values["sums"]))
     ref = sim.reference["total"]
-    drift = (sums["total"] - ref) / abs(ref) if ref else sums["total"]
+    kept = sums["total"] + sums["removed_energy"]
+    drift = (kept - ref) / abs(ref) if ref else kept
     per_material = [f"{v:.15g}" for pair in zip(values["kinetic"], values["internal"])
                     for v in pair]
     return ([f"{t:.15g}", step, f"{st.dt:.6g}", sim.limiter, st.n, f"{wall:.3f}"]
-            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"] + per_material)
+            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"]
+            + [f"{sums[k]:.15g}" for k in _REMOVED] + per_material)
 
 
 def find_tracers(deck, st) -> list[tuple[str, int]]:

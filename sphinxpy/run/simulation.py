@@ -121,7 +121,9 @@ class Simulation:
                 self._chunk = int(min(max(budget * 0.5 / max(wall, 1e-6), 1), 10000))
             self.limiter = res.limiter
             self.stats.add(res, wall)
-            if res.status in ("bad state", "time step collapse"):
+            leaving = (res.status == "bad state" and res.check[1:] == ("domain",)
+                       and self.deck.section("domain")["leave"] == "remove")
+            if res.status in ("bad state", "time step collapse") and not leaving:
                 raise RunFailure(self.failure_report(res))
             if records is not None:
                 records.record(before, self)
@@ -129,9 +131,35 @@ class Simulation:
                 live.update(self)
             if report is not None:
                 report(self)
+            if leaving:
+                st = self.remove_leavers()
             reason = should_stop() if should_stop is not None and st.t < t_end else None
             if reason:
                 raise RunInterrupted(reason)
+
+    def remove_leavers(self):
+        """Take the particles outside the domain out of the run (deck ``domain leave =
+        remove``), add their mass [g] and energy m (e + v^2/2) [g cm^2/us^2] to
+        ``reference["removed_mass"]`` and ``reference["removed_energy"]`` (kept by restarts,
+        booked in history.csv), and evaluate the derivatives of the particles left.
+        Returns the new state."""
+        st, ctl = self.state, self.controls
+        lo, hi = np.array(ctl.domain[:3]), np.array(ctl.domain[3:])
+        outside = np.any((st.x < lo) | (st.x > hi), axis=1)
+        gone = st.m[outside]
+        energy = gone @ (st.e[outside] + 0.5 * np.einsum("ij,ij->i", st.v[outside],
+                                                          st.v[outside]))
+        self.reference["removed_mass"] = self.removed("mass") + float(gone.sum())
+        self.reference["removed_energy"] = self.removed("energy") + float(energy)
+        self.notify(f"t = {st.t:.6g} us: {int(outside.sum())} particle(s) left the domain "
+                    f"and were removed ({float(gone.sum()):.6g} g)")
+        self.state = st.select(~outside)
+        self.limiter = core.derivatives(self.state, ctl, self.materials)
+        return self.state
+
+    def removed(self, what: str) -> float:
+        """The ``mass`` [g] or ``energy`` [g cm^2/us^2] removed with leaving particles so far."""
+        return float(self.reference.get(f"removed_{what}", 0.0)) if self.reference else 0.0
 
     def failure_report(self, res: core.StepResult) -> str:
         """A diagnostic naming the first bad particle, what is wrong with it and its state."""
