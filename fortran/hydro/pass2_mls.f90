@@ -25,7 +25,7 @@
 !! Fused mode (no Balsara switch): L_i is formed here from the g_ij of the momentum sum, after
 !! the A_i pass of sph_mls, and SPH particles' velocity gradients with the volumes of eq. 11.
 module pass2_mls
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use kernel_cubic, only: kernel_norm, gradient_norm
  use pair_kernel, only: pair_h, pair_gradient, pair_w
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, &
@@ -34,6 +34,7 @@ module pass2_mls
  use sph_artificial_stress, only: pair_factor, art_pair_terms
  use sph_kinematics, only: velocity_rates
  use sph_mls, only: mls_shape_gradient, max_basis
+ use damage_pairs, only: pair_rule, pair_cut
  use utils_tensor, only: voigt_dot, voigt_contract
  implicit none
  private
@@ -43,7 +44,8 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eq. 31, Galerkin form).
  subroutine forces_mls(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, &
-                       mls_flag, fused, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv)
+                       mls_flag, fused, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, &
+                       rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -60,6 +62,7 @@ contains
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused, else read
+  type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: sigma, kappa, dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
               rij(6), ri(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, &
               pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi
@@ -69,12 +72,12 @@ contains
 
   sigma = kernel_norm(ndim)
   kappa = gradient_norm(ndim)
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, mls_flag) &
   !$omp shared(fused, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &
   !$omp private(hinv, hd, vdotx, muabs, pij, pri, ai, dei, mumax, mj, fij, w, voli, rowm, hi) &
-  !$omp private(mls_i, mls_j, ri)
+  !$omp private(mls_i, mls_j, ri) shared(rule)
   do i = 1, n
    hi = cache%hot(c_h,i)
    pri = cache%hot(c_prho2,i)
@@ -97,6 +100,9 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(hi, cache%hot(c_h,j))
     if (r2 >= 4.0_dp*hij*hij) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    endif
     nn = nn + 1                  ! (a coincident neighbour still has W(0))
     call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
