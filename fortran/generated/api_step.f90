@@ -5,7 +5,7 @@
 !! numpy arrays (Fortran-ordered views, no copies), bound to the core's types here.
 !! Thread safety: no DATA, SAVE, COMMON or module state; the GIL is released.
 
-!> Every time derivative of the state (one evaluation) and the next dt.
+!> Every time derivative of the state at time t (one evaluation) and the next dt.
 subroutine derivatives(&
    n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat, id, &
    x, v, e, rho, h, m, mat, body, &
@@ -13,8 +13,8 @@ subroutine derivatives(&
    divv, curlv, vsig, nneigh, s, dsdt, eps_p, epsdot_p, &
    w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, flaws_start, &
    flaws, bonds_start, bonds, mls_order, method_id, eos_id, eos_par, strength_id, &
-   strength_par, damage_id, damage_par, ctl_real, ctl_int, dt, limiter, bad, &
-   failed_check)
+   strength_par, damage_id, damage_par, ctl_real, ctl_int, t, dt, limiter, &
+   bad, failed_check)
  use sph_state, only: particle_state, run_controls, material_table, bind_controls
  use step_driver, only: step_derivatives_and_dt
  implicit none
@@ -63,8 +63,9 @@ subroutine derivatives(&
  double precision, intent(in), target :: strength_par(15,nmat)
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
- double precision, intent(in) :: ctl_real(38)
- integer, intent(in) :: ctl_int(18)
+ double precision, intent(in) :: ctl_real(44)
+ integer, intent(in) :: ctl_int(19)
+ double precision, intent(in) :: t
  double precision, intent(out) :: dt
  integer, intent(out) :: limiter, bad, failed_check
  !f2py threadsafe
@@ -125,7 +126,7 @@ subroutine derivatives(&
  mt%damage_par => damage_par
  mt%nmat = nmat
  call bind_controls(ctl, ctl_real, ctl_int)
- call step_derivatives_and_dt(ps, ctl, mt, dt, limiter, bad, failed_check)
+ call step_derivatives_and_dt(ps, ctl, mt, t, dt, limiter, bad, failed_check)
 end subroutine derivatives
 
 !> Leapfrog steps from t to t_end (at most max_steps); new t, next dt, status.
@@ -186,8 +187,8 @@ subroutine advance(&
  double precision, intent(in), target :: strength_par(15,nmat)
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
- double precision, intent(in) :: ctl_real(38)
- integer, intent(in) :: ctl_int(18)
+ double precision, intent(in) :: ctl_real(44)
+ integer, intent(in) :: ctl_int(19)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt
  double precision, intent(in) :: t_end

@@ -2,13 +2,17 @@
 !!
 !! Every package votes on the step with a named reason (sph_codes' vote_* codes; the caller
 !! reports which one limited it): hydrodynamics with the Courant limit h_i / vsig_i and the
-!! acceleration limit sqrt(h_i / |a_i|); dt = cfl min over votes and particles.  Damage limits
+!! acceleration limit sqrt(h_i / |a_i|), a curvilinear geometry with the hoop limit (the weight
+!! of no ring or shell changes by more than cfl of itself, geom_hoop); dt = cfl min over votes
+!! and particles.  Damage limits
 !! the change of D^(1/3) in one step to damage_max_change: dt <= max_change / d(D^(1/3))/dt
 !! of the particles below their cap (not scaled by cfl; miluphcuda's limiter).  The check
 !! is the generated one of the declared fields (finite, positive) and the domain box.
 module step_timestep
  use sph_kinds, only: dp, min_parallel
- use sph_codes, only: vote_courant, vote_acceleration, vote_damage, check_domain
+ use sph_codes, only: vote_courant, vote_acceleration, vote_damage, vote_hoop, check_domain, &
+                      geometry_cartesian
+ use geom_hoop, only: hoop_timestep
  use sph_state, only: particle_state, run_controls, state_check
  use damage_point, only: damage_top
  implicit none
@@ -24,7 +28,7 @@ contains
   type(run_controls), intent(in) :: ctl
   real(dp), intent(out) :: dt
   integer, intent(out) :: limiter, bad, check
-  real(dp) :: dtc, dta, dtd, amag
+  real(dp) :: dtc, dta, dtd, dth, amag
   integer :: i
 
   dtc = huge(1.0_dp)
@@ -42,6 +46,13 @@ contains
   limiter = vote_courant
   if (dta < dtc) limiter = vote_acceleration
   dt = ctl%cfl*min(dtc, dta)
+  if (ctl%geometry /= geometry_cartesian) then
+   dth = ctl%cfl*hoop_timestep(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ps%x, ps%v, ps%h)
+   if (dth < dt) then
+    dt = dth
+    limiter = vote_hoop
+   endif
+  endif
   call bad_and_check(ps, ctl, bad, check)
   if (.not. ctl%has_damage) return
   dtd = huge(1.0_dp)
