@@ -27,11 +27,18 @@
 !! (relative to the largest entry) or when the condition number
 !! ||A||_1 ||A^-1||_1 exceeds cond_max = 1e7, the next lower order is used:
 !! quadratic -> linear -> Shepard (order 0, A_i = sum_j W_ij > 0 always).
+!! So does a basis whose gradient operator is too stiff for the time step: when
+!! h_i sum_j |grad phi_j(x_i)| exceeds stiffness_max times kappa_d (standard SPH's
+!! row sum inside a lattice, kernel_cubic's gradient_norm; 1.5 for the linear basis,
+!! 3 for the quadratic, 1.5 times their lattice values).  Such fits (a particle with a
+!! few neighbours on a near-line, in debris) would make pass2_mls's Courant factor
+!! cut the whole run's step (measured: 16.7 times SPH's step count on
+!! decks/disc_impact_2d.deck at dx = 0.02 cm with the linear basis).
 !! The lower order's moment matrix is the leading block of the higher one's,
 !! so no second sum is needed.  The order each particle got is returned.
 module sph_mls
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
+ use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power, gradient_norm
  use sph_kinematics, only: velocity_rates
  use bnd_ghosts, only: ghost_list, ghost_columns
  use damage_pairs, only: pair_rule, pair_cut
@@ -41,6 +48,9 @@ module sph_mls
 
  real(dp), parameter, public :: cond_max = 1.0e7_dp     !< condition-number guard of A_i
  real(dp), parameter :: pivot_tol = 1.0e-13_dp          !< vanishing pivot, relative
+ !> Stiffness guard of the linear and quadratic bases: the largest row sum h_i sum_j |g_ij| of
+ !! the gradient operator over kappa_d (kernel_cubic's gradient_norm), 1.5 times its lattice value.
+ real(dp), parameter, public :: stiffness_max(2) = [1.75_dp, 4.5_dp]
  !> Largest basis (quadratic in 3D).  Local arrays have this fixed size: arrays sized
  !! by a dummy argument would be heap-allocated by gfortran at every call of the pair loops.
  integer, parameter, public :: max_basis = 10
@@ -192,12 +202,14 @@ contains
   integer, intent(inout) :: used(n)           !< basis order used per particle
   type(pair_rule), intent(in) :: rule         !< pairs cut by damage or broken bonds
   real(dp) :: sigma, dx(3), xi(3), p(max_basis), amat(max_basis,max_basis), &
-              damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), r2, hij, w, gw(3), w0, wsum
+              damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), r2, hij, w, gw(3), w0, wsum, &
+              kappa, rowsum
   real(dp), allocatable :: hot(:,:)
   integer(i8) :: k
   integer :: i, j, a, b, nn
 
   sigma = kernel_norm(ndim)
+  kappa = gradient_norm(ndim)
   ! What the pair loops read of a neighbour (rows x, v, h, m), with the ghosts' columns.
   allocate(hot(8,n+gl%n))
   hot(1:3,1:n) = x
@@ -206,9 +218,9 @@ contains
   hot(8,1:n) = m
   call ghost_columns(gl, n, hot, [1], [4])
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum) &
+  !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum,rowsum) &
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, m, mb, n, ndim, ng, nneigh, nstart) &
-  !$omp shared(order, rates, rho, sigma, summation, used, v, x, rule)
+  !$omp shared(order, rates, rho, sigma, summation, used, v, x, rule, kappa)
   do i = 1, n
    if (flag(i) /= 1) cycle
    ! Moment matrix A_i (eq. 27) and its gradient; the self term is W(0) e_1 e_1^T.
@@ -243,6 +255,22 @@ contains
    enddo
    nneigh(i) = nn
    call mls_coefficients(ndim, order, mb, nn + 1, h(i), amat, damat, coef(:,:,i), used(i))
+   ! Stiffness guard: a basis whose gradient operator is stiffer than stiffness_max times
+   ! standard SPH's (an ill-conditioned fit, as in debris) gives way to the next lower order.
+   do while (used(i) >= 1)
+    rowsum = 0.0_dp
+    do k = nstart(i), nstart(i+1) - 1
+     j = nlist(k)
+     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
+     if (r2 >= 4.0_dp*hij*hij) cycle
+     call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
+     gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), -dx/h(i), w, gw)
+     rowsum = rowsum + sqrt(gphi(1)*gphi(1) + gphi(2)*gphi(2) + gphi(3)*gphi(3))
+    enddo
+    if (rowsum*h(i) <= stiffness_max(used(i))*kappa) exit
+    call mls_coefficients(ndim, used(i) - 1, mb, nn + 1, h(i), amat, damat, coef(:,:,i), &
+                          used(i))
+   enddo
    if (summation) rho(i) = wsum
    if (.not. rates) cycle
    ! Velocity gradient with the MLS shape-function gradients.

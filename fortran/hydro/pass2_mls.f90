@@ -12,7 +12,7 @@
 !! -sum_i V_i sigma_i : L_i cancels the heating exactly.  The free-surface condition
 !! sigma . n = 0 is the natural boundary condition of this weak form.  Under `method sph` a
 !! material may choose MLS: every particle's stress then acts through its own method -- the
-!! MLS pair part above for MLS particles, eq. 8's sigma_i/rho_i^2 half for SPH ones, with their
+!! MLS pair part above for MLS particles, pass2_sph's sigma_i/(rho_i rho_j) half for SPH ones, with their
 !! matching heating -- and each half is antisymmetric on its own, so momentum and energy stay
 !! conserved across an interface between the two methods.
 !!
@@ -44,8 +44,8 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eq. 31, Galerkin form).
  subroutine forces_mls(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, &
-                       mls_flag, fused, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, &
-                       rule)
+                       mls_flag, fused, volumes, a, dedt, vsig, drhodt, divv, curlv, nneigh, &
+                       gradv, rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -58,6 +58,7 @@ contains
                                              !< ghosts' included
   integer, intent(in) :: mls_flag(*)         !< 1: the particle's stress acts through MLS
   logical, intent(in) :: fused               !< L_i formed here (see above)
+  logical, intent(in) :: volumes             !< SPH half in pass2_sph's pair-volume form
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
@@ -65,7 +66,7 @@ contains
   type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: sigma, kappa, dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
               rij(6), ri(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, &
-              pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi
+              pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi, rr
   logical :: mls_i, mls_j
   integer(i8) :: k
   integer :: i, j, c, nn
@@ -74,10 +75,10 @@ contains
   kappa = gradient_norm(ndim)
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, mls_flag) &
-  !$omp shared(fused, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
+  !$omp shared(fused, volumes, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &
   !$omp private(hinv, hd, vdotx, muabs, pij, pri, ai, dei, mumax, mj, fij, w, voli, rowm, hi) &
-  !$omp private(mls_i, mls_j, ri) shared(rule)
+  !$omp private(mls_i, mls_j, ri, rr) shared(rule)
   do i = 1, n
    hi = cache%hot(c_h,i)
    pri = cache%hot(c_prho2,i)
@@ -135,10 +136,12 @@ contains
       enddo
      endif
     else
-     ai = ai - (mj*pri)*gw
-     dei = dei + mj*pri*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
+     rr = 1.0_dp
+     if (volumes) rr = cache%hot(c_rho,i)/cache%hot(c_rho,j)
+     ai = ai - (mj*rr*pri)*gw
+     dei = dei + mj*rr*pri*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
      if (strength) then
-      tg = voigt_dot(sgi, gw)
+      tg = voigt_dot(rr*sgi, gw)
       ai = ai + mj*tg
       dei = dei - mj*(dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
      endif
@@ -148,8 +151,10 @@ contains
      asd = asd + (cache%hot(c_vol,j)*cache%hot(c_p,j))*g2
      if (strength) asd = asd - cache%hot(c_vol,j)*voigt_dot(cache%s(:,j), g2)
     else
-     ai = ai - (mj*cache%hot(c_prho2,j))*gw
-     if (strength) ai = ai + mj*voigt_dot(cache%srho2(:,j), gw)
+     rr = 1.0_dp
+     if (volumes) rr = cache%hot(c_rho,j)/cache%hot(c_rho,i)
+     ai = ai - (mj*rr*cache%hot(c_prho2,j))*gw
+     if (strength) ai = ai + mj*voigt_dot(rr*cache%srho2(:,j), gw)
     endif
     ai = ai - mj*pij*gw
     dei = dei + mj*0.5_dp*pij*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))

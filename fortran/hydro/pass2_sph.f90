@@ -1,19 +1,29 @@
 !> Second pair pass of standard SPH: accelerations and heating of every particle.
 !!
 !! Momentum (paper eq. 8) and energy (eq. 10) for the full stress tensor sigma = -P I + S
-!! (eq. 3), plus the Monaghan-Gingold artificial viscosity Pi_ij (viscosity.f90):
-!!   dv_i/dt = sum_j m_j [ (S_i/rho_i^2 + S_j/rho_j^2)
-!!                         - (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij) I ] . grad_i W_ij
-!!   de_i/dt = sum_j m_j [ (P_i/rho_i^2 + Pi_ij/2) v_ij . grad_i W_ij
-!!                         - v_ij . (S_i/rho_i^2) . grad_i W_ij ]
-!! with v_ij = v_i - v_j, which conserves momentum and total energy exactly in the
-!! semi-discrete equations.  Without strength the S terms are not evaluated.  Each particle
-!! also gets its signal speed vsig_i = c_i + 1.2 (alpha c_i + beta max_j mu_ij).
+!! (eq. 3), in the pair-volume form of Ott & Schnetter (2003, "A modified SPH approach for
+!! fluids with large density differences", arXiv:physics/0303112), plus the Monaghan-Gingold
+!! artificial viscosity Pi_ij (viscosity.f90):
+!!   dv_i/dt = sum_j m_j [ (S_i + S_j - (P_i + P_j) I)/(rho_i rho_j) - Pi_ij I ] . grad_i W_ij
+!!   de_i/dt = sum_j m_j [ (P_i/(rho_i rho_j) + Pi_ij/2) v_ij . grad_i W_ij
+!!                         - v_ij . (S_i/(rho_i rho_j)) . grad_i W_ij ]
+!! with v_ij = v_i - v_j, when the density is evolved (continuity, `volumes`); for equal
+!! densities, and with summation density (rho_i/rho_j replaced by 1), eqs. 8 and 10.  The heating is
+!! (sigma_i/rho_i) : L_i with the velocity gradient L_i of the volumes m_j/rho_j (eq. 11), the
+!! one that drives the continuity density (pass 1) and the deviatoric stress: so de = -P dV
+!! holds particle by particle also where neighbours' densities differ (a tungsten-alumina
+!! contact, a debris cloud), which eq. 10's m_j/rho_i^2 weights break by the density ratio.
+!! Summation density keeps eqs. 8 and 10: there d rho_i/dt = sum_j m_j v_ij . grad_i W_ij and
+!! pass 1's gradient has the weights m_j/rho_i, which eq. 10 matches.
+!! Momentum and total energy stay conserved exactly in the semi-discrete equations (each
+!! pair term is antisymmetric).  Without strength the S terms are not evaluated.  Each
+!! particle also gets its signal speed vsig_i = c_i + 1.2 (alpha c_i + beta max_j mu_ij).
 !!
 !! Artificial stress (art; Monaghan 2000, Gray, Monaghan & Swift 2001): the per-particle R_i
-!! of sph_artificial_stress enters like an extra stress,
-!!   dv_i/dt += sum_j m_j f_ij^n (R_i + R_j) . grad_i W_ij,
-!!   de_i/dt -= sum_j m_j f_ij^n v_ij . R_i . grad_i W_ij,
+!! of sph_artificial_stress (a stress over rho_i^2) enters like an extra stress, in the same
+!! pair-volume form,
+!!   dv_i/dt += sum_j m_j f_ij^n (R_i rho_i/rho_j + R_j rho_j/rho_i) . grad_i W_ij,
+!!   de_i/dt -= sum_j m_j f_ij^n v_ij . R_i (rho_i/rho_j) . grad_i W_ij,
 !! f_ij = W(r_ij, h_ij)/W(dx_ij, h_ij) with the mean spacing dx_ij of the pair
 !! (sph_artificial_stress's pair_factor), which keeps the exact conservation.
 !!
@@ -39,7 +49,7 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eqs. 8, 10).
  subroutine forces_sph(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, &
-                       a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, rule)
+                       volumes, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -48,22 +58,23 @@ contains
   integer(i8), intent(in) :: nstart(n+1)
   integer, intent(in) :: nlist(*)
   logical, intent(in) :: fused           !< also do the work of pass 1 (see above)
+  logical, intent(in) :: volumes         !< pair-volume form (continuity density), else eqs. 8, 10
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused (strength)
   type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), ri(6), &
-              r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij
+              r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij, rr
   integer(i8) :: k
   integer :: i, j, c, nn
 
   sigma = kernel_norm(ndim)
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, sigma, a, dedt) &
-  !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv, rule) &
+  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, volumes, sigma) &
+  !$omp shared(a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, rule) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &
-  !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij, ri)
+  !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij, ri, rr)
   do i = 1, n
    pri = cache%hot(c_prho2,i)
    sgi = 0.0_dp
@@ -97,16 +108,18 @@ contains
                         cache%hot(c_fbal,i), cache%hot(c_fbal,j), cache%hot(c_rho,i), &
                         cache%hot(c_rho,j), pij, muabs)
     mumax = max(mumax, muabs)
+    rr = 1.0_dp
+    if (volumes) rr = cache%hot(c_rho,i)/cache%hot(c_rho,j)
     if (art) call art_pair_terms(mj*pair_factor(cache%spacing(i), cache%spacing(j), &
                                                 r2*rinv*hinv, hinv, nexp), &
-                                 ri, cache%rart(:,j), gw, dv, ai, dei)
-    prij = pri + cache%hot(c_prho2,j) + pij
+                                 rr*ri, cache%rart(:,j)/rr, gw, dv, ai, dei)
+    prij = rr*pri + cache%hot(c_prho2,j)/rr + pij
     ai = ai - mj*prij*gw
-    dei = dei + mj*(pri + 0.5_dp*pij)*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
+    dei = dei + mj*(rr*pri + 0.5_dp*pij)*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
     if (strength) then
-     sgj = sgi + cache%srho2(:,j)
+     sgj = rr*sgi + cache%srho2(:,j)/rr
      ai = ai + mj*voigt_dot(sgj, gw)
-     tg = voigt_dot(sgi, gw)
+     tg = voigt_dot(rr*sgi, gw)
      dei = dei - mj*(dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
     endif
    enddo

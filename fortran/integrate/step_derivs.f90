@@ -123,16 +123,16 @@ contains
    flage(1:ps%n) = mls_flag
    call ghost_int_columns(gl, ps%n, flage)
    call forces_mls(ps%n, ctl%ndim, ctl%has_strength, art, ctl%art_n, visc, cache, nl%start, &
-                   nl%list, mb, coefe, flage, fused, ps%a, ps%dedt, ps%vsig, ps%drhodt, &
-                   ps%divv, ps%curlv, ps%nneigh, gradv, rule)
+                   nl%list, mb, coefe, flage, fused, ctl%continuity, ps%a, ps%dedt, ps%vsig, &
+                   ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, rule)
   elseif (ctl%method == method_stress_difference) then
    call forces_stress_difference(ps%n, ctl%ndim, ctl%has_strength, art, ctl%art_n, visc, cache, &
                                  nl%start, nl%list, bmat, ps%divv, gradv, ps%a, ps%dedt, ps%vsig, &
                                  rule)
   else
    call forces_sph(ps%n, ctl%ndim, ctl%has_strength, art, ctl%art_n, visc, cache, nl%start, &
-                   nl%list, fused, ps%a, ps%dedt, ps%vsig, ps%drhodt, ps%divv, ps%curlv, &
-                   ps%nneigh, gradv, rule)
+                   nl%list, fused, ctl%continuity, ps%a, ps%dedt, ps%vsig, ps%drhodt, ps%divv, &
+                   ps%curlv, ps%nneigh, gradv, rule)
   endif
   ! 5 after the pair pass
   if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &

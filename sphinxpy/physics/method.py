@@ -16,7 +16,7 @@ METHODS = ("sph", "stress-difference", "mls")
 METHOD = Section(
     "method", "Discretisation method.",
     positional=Param("name", "choice",
-                     "Standard SPH (eqs. 8, 10); the stress-difference method (eq. 32 with "
+                     "Standard SPH (eqs. 8, 10); the stress-difference method (1D only; eq. 32 with "
                      "Randles-Libersky renormalised gradients); or moving least squares (MLS, "
                      "eqs. 24-31, in the conservative form of Dilts 1999).", default="sph",
                      choices=METHODS),
@@ -41,9 +41,23 @@ def _material_method(deck, statement):
 
 
 def _check(deck):
-    """Per-material methods mix only with sph and mls, not with the stress-difference method."""
-    if deck.section("method").label != "stress-difference":
+    """Per-material methods mix only with sph and mls, not with the stress-difference method;
+    the stress-difference method runs in 1D only.
+
+    In 2D and 3D its free-surface term does work that no internal energy balances: a free
+    elastic box (tests/physics/test_stress_difference.py) gains x6.7 in total energy over
+    2 ms and breaks down at 3.3 ms, x1.096 with conservative smoothing, against 5e-6 for
+    standard SPH and MLS.
+    """
+    method = deck.section("method")
+    if method.label != "stress-difference":
         return
+    if deck.ndim > 1:
+        raise DeckError(f"method: stress-difference is for 1D decks only: in {deck.ndim}D it "
+                        "gains energy at free surfaces (x6.7 over 2 ms on a free elastic box)",
+                        method.file, method.line, "stress-difference",
+                        "use `method mls` (stable in tension, conservative) or `method sph` "
+                        "with `artificial_stress epsilon = 0.3`")
     for st in deck.materials.values():
         if st["method"] is not None:
             raise DeckError(f"material {st.label}: method = {st['method']} cannot be mixed "

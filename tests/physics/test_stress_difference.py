@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from sphinxpy import core, probes
-from sphinxpy.deck import parse_deck_text
+from sphinxpy.deck import parse_deck_text, read_deck
 from sphinxpy.materials import MaterialTable
 from sphinxpy.state import ParticleState
 
@@ -267,14 +267,24 @@ def test_box_with_free_surfaces_conserves_energy(method, tol):
     assert abs(ratio - 1) < tol, f"energy ratio {ratio:.8f} (tol {tol})"
 
 
-def test_stress_difference_box_needs_conservative_smoothing():
-    """Known defect, measured: in 2D the stress-difference method gains energy at free surfaces
-    (x6.7 over 2 ms on this box, breakdown at 3.3 ms; docs/methods.md).  With conservative
-    smoothing (alpha 0.1), which Randles & Libersky use with it, the gain is 9.6% over 2 ms:
-    asserted below 15%, and the unsmoothed run above 2x, so that a cure shows up here."""
-    plain = box_energy(SD)
-    smoothed = box_energy(SD, extra="conservative_smoothing alpha = 0.1\n")
-    print(f"\nstress-difference box: energy / initial at 2 ms {plain:.3f}, with conservative "
-          f"smoothing {smoothed:.4f}")
-    assert plain > 2.0
-    assert abs(smoothed - 1) < 0.15
+@pytest.mark.parametrize("ndim", [2, 3])
+def test_deck_refuses_stress_difference_in_2d_and_3d(ndim):
+    """In 2D the stress-difference method gains energy at free surfaces (measured on the box
+    above: x6.7 over 2 ms, breakdown at 3.3 ms; x1.096 with conservative smoothing), so a 2D or
+    3D deck is refused with a one-line error naming the file, line and keyword, and the fix;
+    the 1D decks (swegle, tension flyer) keep the method."""
+    from sphinxpy.errors import DeckError
+    from sphinxpy.materials.table import MaterialTable
+    text = BOX_2D.format(method=SD).replace("geometry 2d", f"geometry {ndim}d")
+    if ndim == 3:
+        text = text.replace("lower = -2 -0.5 cm  upper = 2 0.5 cm",
+                            "lower = -2 -0.5 -0.5 cm  upper = 2 0.5 0.5 cm")
+    with pytest.raises(DeckError) as err:
+        MaterialTable.from_deck(parse_deck_text(text, filename="box.deck"))
+    message = str(err.value)
+    print(f"\n{message}")
+    assert message.startswith("box.deck:5: method: stress-difference"), message
+    assert err.value.keyword == "stress-difference", err.value.keyword
+    assert "method mls" in message and "artificial_stress" in message, message
+    one_d = read_deck(DECKS / "swegle_stress_difference.deck")
+    assert MaterialTable.from_deck(one_d).names, "the 1D stress-difference deck was refused"
