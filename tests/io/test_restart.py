@@ -427,6 +427,7 @@ def test_documentation_covers_the_file(tmp_path, started):
 # ---------------------------------------------------------------- version 1
 
 V1 = Path(__file__).resolve().parents[1] / "data"
+FLYER_TOL = 1e-2    # of a field's size: the flyer's numerics changed since 0.1.0 (see below)
 
 
 @pytest.mark.parametrize("name, bitwise", [("restart_v1_sod.h5", True),
@@ -437,7 +438,10 @@ def test_version_1_files_continue(name, bitwise):
     the stop time (which also stopped at the checkpoint's time).  Bit for bit where the
     neighbour list was rebuilt at the same steps by 0.1.0 and today; the moving flyer's list is
     rebuilt at other steps since the common-displacement skin criterion (docs/numerics-changes.md),
-    so its list reference (x0, h0) differs and the physical fields agree to 1e-12 of their size."""
+    so its list reference (x0, h0) differs; and since the pair-volume form of the SPH equations
+    (docs/numerics-changes.md) today's first half of the run differs from 0.1.0's at the shock
+    (measured: x 4.0e-6, v 2.7e-4, rho 2.6e-5, e 4.8e-3, S 7.2e-3 of their sizes), so the
+    physical fields agree to FLYER_TOL = 1e-2 of their size (a field misread gives order 1)."""
     data = read_restart(V1 / name)
     assert data.format_version == 1
     assert np.array_equal(data.arrays["id"], np.arange(data.n_particles))
@@ -455,4 +459,5 @@ def test_version_1_files_continue(name, bitwise):
             assert np.array_equal(arr, got), f"{name}: {key} differs"
         elif key not in ("x0", "h0"):
             error = np.abs(arr - got).max() / max(np.abs(arr).max(), 1e-300)
-            assert error <= 1e-12, f"{name}: {key} differs by {error:.2e} of its size (tol 1e-12)"
+            assert error <= FLYER_TOL, (f"{name}: {key} differs by {error:.2e} of its size "
+                                        f"(tol {FLYER_TOL})")
