@@ -20,18 +20,10 @@ from scipy import integrate
 
 from . import _core
 from .errors import CoreError
+from .physics.hydro import KERNELS
 
 __all__ = ["KERNELS", "KernelConstants", "LatticeErrors", "kernel_code", "constants", "shape",
            "values", "standard_deviation", "lattice_errors"]
-
-# Names of the kernels and their codes in fortran/kernel/kernels.f90 (kern_*).
-KERNELS = {
-    "cubic": 0,          # W4 cubic B-spline (Monaghan & Lattanzio 1985), support 2h
-    "quintic": 1,        # M6 quintic B-spline (Price 2012), support 3h
-    "wendland-c2": 2,    # Wendland (1995) C2, normalised as Dehnen & Aly (2012), support 2h
-    "wendland-c4": 3,    # Wendland C4, support 2h
-    "wendland-c6": 4,    # Wendland C6, support 2h
-}
 
 _SHELL = {1: lambda r: 2.0, 2: lambda r: 2.0 * np.pi * r, 3: lambda r: 4.0 * np.pi * r * r}
 

@@ -7,11 +7,12 @@ from __future__ import annotations
 import numpy as np
 
 from sphinxpy import _core
+from sphinxpy.kernels import kernel_code
 from sphinxpy.materials import MaterialTable
 from sphinxpy.state import ParticleState
 
-__all__ = ["eos", "strength_point", "viscoplastic_point", "velocity_gradient", "mls_gradient",
-           "artificial_stress", "conservative_smoothing"]
+__all__ = ["eos", "strength_point", "viscoplastic_point", "velocity_gradient", "summation_density",
+           "mls_gradient", "artificial_stress", "conservative_smoothing"]
 
 
 def eos(mats: MaterialTable, mat: np.ndarray, rho: np.ndarray, e: np.ndarray):
@@ -88,7 +89,7 @@ def _scalars(a) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
-def velocity_gradient(ndim: int, x, v, h, m, rho, renormalise: bool):
+def velocity_gradient(ndim: int, x, v, h, m, rho, renormalise: bool, kernel: str = "cubic"):
     """Velocity gradient of pass 1 on given particles, standard or renormalised.
 
     Parameters
@@ -101,6 +102,8 @@ def velocity_gradient(ndim: int, x, v, h, m, rho, renormalise: bool):
         Smoothing lengths [cm], masses [g], densities [g/cm^3] (volumes m/rho).
     renormalise : bool
         Apply the Randles-Libersky correction matrices B_i.
+    kernel : str
+        The smoothing kernel (a key of :data:`sphinxpy.kernels.KERNELS`).
 
     Returns
     -------
@@ -110,11 +113,34 @@ def velocity_gradient(ndim: int, x, v, h, m, rho, renormalise: bool):
         The correction matrices (the identity without ``renormalise``).
     """
     g, b = _core.velocity_gradient(ndim, int(renormalise), _vectors(x), _vectors(v), _scalars(h),
-                                   _scalars(m), _scalars(rho))
+                                   _scalars(m), _scalars(rho), kern=kernel_code(kernel))
     return np.transpose(g, (2, 0, 1)), np.transpose(b, (2, 0, 1))
 
 
-def mls_gradient(ndim: int, x, v, h, order: int = 1):
+def summation_density(ndim: int, x, h, m, kernel: str = "cubic") -> np.ndarray:
+    """Summation density rho_i = sum_j m_j W_ij (paper eq. 7) of given particles, as pass 1 forms it.
+
+    Parameters
+    ----------
+    ndim : int
+        Number of dimensions (1, 2 or 3).
+    x : ndarray, shape (n, 3)
+        Positions [cm].
+    h, m : ndarray, shape (n,)
+        Smoothing lengths [cm] and masses [g].
+    kernel : str
+        The smoothing kernel (a key of :data:`sphinxpy.kernels.KERNELS`).
+
+    Returns
+    -------
+    rho : ndarray, shape (n,)
+        Density [g/cm^ndim] (the units of m over those of x^ndim).
+    """
+    return _core.summation_density(ndim, kernel_code(kernel), _vectors(x), _scalars(h),
+                                   _scalars(m))
+
+
+def mls_gradient(ndim: int, x, v, h, order: int = 1, kernel: str = "cubic"):
     """MLS velocity gradient of pass 1 (eqs. 24-29) on given particles, and checks of its shape functions.
 
     Parameters
@@ -127,6 +153,8 @@ def mls_gradient(ndim: int, x, v, h, order: int = 1):
         Smoothing lengths [cm].
     order : int
         Requested basis order (1 linear, 2 quadratic).
+    kernel : str
+        The smoothing kernel (a key of :data:`sphinxpy.kernels.KERNELS`).
 
     Returns
     -------
@@ -140,7 +168,7 @@ def mls_gradient(ndim: int, x, v, h, order: int = 1):
         Basis order each particle got after the fallback (order, ..., 0).
     """
     g, phisum, gphisum, used = _core.mls_gradient(ndim, int(order), _vectors(x), _vectors(v),
-                                                  _scalars(h))
+                                                  _scalars(h), kern=kernel_code(kernel))
     return np.transpose(g, (2, 0, 1)), phisum, gphisum.T, used
 
 
@@ -170,12 +198,13 @@ def artificial_stress(ndim: int, rho, p, s, epsilon: float):
                                          s.T, float(epsilon)).T
 
 
-def conservative_smoothing(st: ParticleState, ndim: int, alpha: float) -> None:
+def conservative_smoothing(st: ParticleState, ndim: int, alpha: float,
+                           kernel: str = "cubic") -> None:
     """Apply one conservative-smoothing pass to ``st.v``, ``st.e`` and ``st.s``, in place.
 
     The pass the core makes after each step's second kick
     (``fortran/sph_smoothing.f90``), here with an exact neighbour list of the
-    given positions (support |x_i - x_j| < h_i + h_j).
+    given positions (the kernel's support).
 
     Parameters
     ----------
@@ -188,6 +217,8 @@ def conservative_smoothing(st: ParticleState, ndim: int, alpha: float) -> None:
         Number of dimensions (kernel normalisation).
     alpha : float
         Smoothing coefficient, 0 < alpha <= 1.
+    kernel : str
+        The smoothing kernel (a key of :data:`sphinxpy.kernels.KERNELS`).
     """
     _core.conservative_smoothing_point(int(ndim), float(alpha), st.x.T, st.m, st.rho, st.h,
-                                       st.mat, st.v.T, st.e, st.s.T)
+                                       st.mat, st.v.T, st.e, st.s.T, kern=kernel_code(kernel))

@@ -122,15 +122,18 @@ subroutine viscoplastic_point(n, nmat, nspar, mat, str_id, strpar, s, w_p, z, d2
 end subroutine viscoplastic_point
 
 !> Velocity gradient dv^a/dx^b [1/us], standard or renormalised, with B_i (Randles & Libersky 1996).
-!! Volumes V_j = m_j/rho_j; support |x_i - x_j| < h_i + h_j.  For testing the
-!! gradient operator of pass 1 on given fields (any vector field may stand for v).
-subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat)
+!! Volumes V_j = m_j/rho_j; kernel kern (module kernels' codes, default the cubic), support
+!! R h_ij.  For testing the gradient operator of pass 1 on given fields (any vector field may
+!! stand for v).
+subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat, kern)
  use sph_kinds, only: i8
  use neigh_cells, only: build_neighbours
  use sph_kinematics, only: kinematics
  use bnd_ghosts, only: ghost_list
+ use pair_kernel, only: pair_kernel_t, kernel_choice
  implicit none
- integer, intent(in) :: n, ndim, renormalise
+ integer, intent(in) :: n, ndim, renormalise, kern
+ !f2py integer optional, intent(in) :: kern = 0
  double precision, intent(in) :: x(3,n), v(3,n), h(n), m(n), rho(n)
  double precision, intent(out) :: gradv(3,3,n), bmat(3,3,n)
  !f2py threadsafe
@@ -140,15 +143,17 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat)
  double precision, allocatable :: rhow(:), drhodt(:), divv(:), curlv(:), bone(:,:,:)
  integer :: i
  type(ghost_list) :: no_ghosts
+ type(pair_kernel_t) :: kc
+ kc = kernel_choice(kern, ndim)
  allocate(nstart(n+1), counts(n), drhodt(n), divv(n), curlv(n))
- call build_neighbours(n, ndim, x, h, 1d0, nstart, nlist, counts)
+ call build_neighbours(n, ndim, x, h, 0.5d0*kc%support, nstart, nlist, counts)
  rhow = rho
  if (renormalise /= 0) then
-  call kinematics(n, ndim, n, n, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
+  call kinematics(kc, n, ndim, n, n, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
                   curlv, counts, gradv, bmat)
  else
   allocate(bone(3,3,1))
-  call kinematics(n, ndim, n, 1, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
+  call kinematics(kc, n, ndim, n, 1, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
                   curlv, counts, gradv, bone)
   bmat = 0d0
   do i = 1, 3
@@ -157,16 +162,46 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat)
  endif
 end subroutine velocity_gradient
 
+!> Summation density rho_i = sum_j m_j W_ij [g/cm^3] (paper eq. 7, self term included) of given
+!! particles with kernel kern (module kernels' codes) and an exact neighbour list; what pass 1
+!! forms, for the set-up of consistent masses and for testing.
+subroutine summation_density(n, ndim, kern, x, h, m, rho)
+ use sph_kinds, only: i8
+ use neigh_cells, only: build_neighbours
+ use sph_kinematics, only: kinematics
+ use bnd_ghosts, only: ghost_list
+ use pair_kernel, only: pair_kernel_t, kernel_choice
+ implicit none
+ integer, intent(in) :: n, ndim, kern
+ double precision, intent(in) :: x(3,n), h(n), m(n)   ! cm, cm, g
+ double precision, intent(out) :: rho(n)
+ !f2py threadsafe
+ !f2py integer, intent(hide), depend(h) :: n = len(h)
+ integer(i8), allocatable :: nstart(:)
+ integer, allocatable :: nlist(:), counts(:)
+ double precision, allocatable :: v(:,:), drhodt(:), divv(:), curlv(:), gradv(:,:,:), bmat(:,:,:)
+ type(ghost_list) :: no_ghosts
+ type(pair_kernel_t) :: kc
+ kc = kernel_choice(kern, ndim)
+ allocate(nstart(n+1), counts(n), v(3,n), drhodt(n), divv(n), curlv(n), gradv(3,3,1), bmat(3,3,1))
+ v = 0d0
+ call build_neighbours(n, ndim, x, h, 0.5d0*kc%support, nstart, nlist, counts)
+ call kinematics(kc, n, ndim, 1, 1, x, v, h, m, nstart, nlist, no_ghosts, .true., rho, drhodt, &
+                 divv, curlv, counts, gradv, bmat)
+end subroutine summation_density
+
 !> MLS velocity gradient dv^a/dx^b [1/us], partition-of-unity sums and basis order used (eqs. 24-29).
-!! Support |x_i - x_j| < h_i + h_j.  For testing the MLS shape functions of
+!! Kernel kern (default the cubic), support R h_ij.  For testing the MLS shape functions of
 !! pass 1 on given fields (any vector field may stand for v).
-subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used)
+subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used, kern)
  use sph_kinds, only: i8
  use neigh_cells, only: build_neighbours
  use sph_mls, only: mls_kinematics, mls_shape_sums, basis_size
  use bnd_ghosts, only: ghost_list
+ use pair_kernel, only: pair_kernel_t, kernel_choice
  implicit none
- integer, intent(in) :: n, ndim, order
+ integer, intent(in) :: n, ndim, order, kern
+ !f2py integer optional, intent(in) :: kern = 0
  double precision, intent(in) :: x(3,n), v(3,n), h(n)
  double precision, intent(out) :: gradv(3,3,n), phisum(n), gphisum(3,n)
  integer, intent(out) :: used(n)
@@ -177,16 +212,18 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used)
  double precision, allocatable :: rho(:), mass(:), drhodt(:), divv(:), curlv(:), coef(:,:,:)
  integer :: mb
  type(ghost_list) :: no_ghosts
+ type(pair_kernel_t) :: kc
+ kc = kernel_choice(kern, ndim)
  mb = basis_size(ndim, order)
  allocate(nstart(n+1), counts(n), rho(n), mass(n), drhodt(n), divv(n), curlv(n), coef(0:3,mb,n))
- call build_neighbours(n, ndim, x, h, 1d0, nstart, nlist, counts)
+ call build_neighbours(n, ndim, x, h, 0.5d0*kc%support, nstart, nlist, counts)
  rho = 1d0
  mass = 1d0
  allocate(flag(n))
  flag = 1
- call mls_kinematics(n, ndim, order, mb, n, x, v, h, mass, nstart, nlist, no_ghosts, flag, .false., .true., rho, drhodt, &
+ call mls_kinematics(kc, n, ndim, order, mb, n, x, v, h, mass, nstart, nlist, no_ghosts, flag, .false., .true., rho, drhodt, &
                      divv, curlv, counts, gradv, coef, used)
- call mls_shape_sums(n, ndim, mb, x, h, nstart, nlist, coef, phisum, gphisum)
+ call mls_shape_sums(kc, n, ndim, mb, x, h, nstart, nlist, coef, phisum, gphisum)
 end subroutine mls_gradient
 
 !> Artificial stress R [cm^5/(g us^2)] of given stresses and densities (Monaghan 2000), for testing.
@@ -203,14 +240,16 @@ subroutine artificial_stress_point(n, ndim, rho, p, s, epsilon, r)
 end subroutine artificial_stress_point
 
 !> Conservative smoothing of v, e and (ns = n) S of a given state, as after a step's second kick.
-!! Support |x_i - x_j| < h_i + h_j, exact neighbour list; for testing (sph_smoothing).
-subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v, e, s)
+!! Kernel kern (default the cubic), exact neighbour list; for testing (sph_smoothing).
+subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v, e, s, kern)
  use sph_kinds, only: i8
  use neigh_cells, only: build_neighbours
  use sph_smoothing, only: conservative_smoothing
  use bnd_ghosts, only: ghost_list
+ use pair_kernel, only: pair_kernel_t, kernel_choice
  implicit none
- integer, intent(in) :: n, ns, ndim
+ integer, intent(in) :: n, ns, ndim, kern
+ !f2py integer optional, intent(in) :: kern = 0
  double precision, intent(in) :: alpha
  double precision, intent(in) :: x(3,n), m(n), rho(n), h(n)   ! cm, g, g/cm^3, cm
  integer, intent(in) :: mat(n)
@@ -221,9 +260,11 @@ subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v
  integer(i8), allocatable :: nstart(:)
  integer, allocatable :: nlist(:), counts(:)
  type(ghost_list) :: no_ghosts
+ type(pair_kernel_t) :: kc
+ kc = kernel_choice(kern, ndim)
  allocate(nstart(n+1), counts(n))
- call build_neighbours(n, ndim, x, h, 1d0, nstart, nlist, counts)
- call conservative_smoothing(n, ndim, ns, alpha, x, m, rho, h, mat, nstart, nlist, no_ghosts, v, e, s)
+ call build_neighbours(n, ndim, x, h, 0.5d0*kc%support, nstart, nlist, counts)
+ call conservative_smoothing(kc, n, ns, alpha, x, m, rho, h, mat, nstart, nlist, no_ghosts, v, e, s)
 end subroutine conservative_smoothing_point
 
 !> OpenMP threads the core will use (1 when built without OpenMP).

@@ -50,7 +50,7 @@ subroutine derivatives(&
  integer, intent(in), target :: strength_id(nmat)
  double precision, intent(in), target :: strength_par(15,nmat)
  double precision, intent(in) :: ctl_real(36)
- integer, intent(in) :: ctl_int(11)
+ integer, intent(in) :: ctl_int(12)
  double precision, intent(out) :: dt
  integer, intent(out) :: limiter, bad, failed_check
  !f2py threadsafe
@@ -144,7 +144,7 @@ subroutine advance(&
  integer, intent(in), target :: strength_id(nmat)
  double precision, intent(in), target :: strength_par(15,nmat)
  double precision, intent(in) :: ctl_real(36)
- integer, intent(in) :: ctl_int(11)
+ integer, intent(in) :: ctl_int(12)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt
  double precision, intent(in) :: t_end

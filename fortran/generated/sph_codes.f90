@@ -80,6 +80,11 @@ module sph_codes
  integer, parameter :: method_mls = 2
  integer, parameter :: density_summation = 0
  integer, parameter :: density_continuity = 1
+ integer, parameter :: kernel_cubic = 0
+ integer, parameter :: kernel_quintic = 1
+ integer, parameter :: kernel_wendland_c2 = 2
+ integer, parameter :: kernel_wendland_c4 = 3
+ integer, parameter :: kernel_wendland_c6 = 4
  integer, parameter :: h_mode_fixed = 0
  integer, parameter :: h_mode_density = 1
  integer, parameter :: h_mode_rate = 2

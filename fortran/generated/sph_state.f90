@@ -48,7 +48,7 @@ module sph_state
   real(dp) :: h_factor = 0.0_dp   !< eta in h = eta (m/rho)^(1/d)
   real(dp) :: cfl = 0.0_dp   !< Courant number
   real(dp) :: dt_min = 0.0_dp   !< time-step floor [us]
-  real(dp) :: skin = 0.0_dp   !< neighbour-list reach beyond the support, relative to h
+  real(dp) :: skin = 0.0_dp   !< neighbour-list reach beyond the support, relative to the support
   real(dp) :: domain(6) = 0.0_dp   !< lower and upper corner of the domain [cm]
   real(dp) :: planes(18) = 0.0_dp   !< boundary planes: kind (0 none, 1 reflect), axis (1-3), position [cm], six of them
   real(dp) :: alpha = 0.0_dp   !< linear viscosity coefficient
@@ -62,6 +62,7 @@ module sph_state
   integer :: ndim = 0   !< number of space dimensions
   integer :: density = 0   !< density from eq. 7 or eq. 1
   logical :: continuity = .false.   !< the density follows eq. 1 (integrated)
+  integer :: kernel = 0   !< smoothing kernel of the pair sums
   integer :: h_mode = 0   !< how h evolves
   logical :: h_rate = .false.   !< h follows dh/dt = (h/d) div v (integrated)
   logical :: balsara = .false.   !< Balsara switch
@@ -115,12 +116,13 @@ contains
   ctl%ndim = ctl_int(3)
   ctl%density = ctl_int(4)
   ctl%continuity = ctl_int(5) /= 0
-  ctl%h_mode = ctl_int(6)
-  ctl%h_rate = ctl_int(7) /= 0
-  ctl%balsara = ctl_int(8) /= 0
-  ctl%art_n = ctl_int(9)
-  ctl%has_strength = ctl_int(10) /= 0
-  ctl%has_mls = ctl_int(11) /= 0
+  ctl%kernel = ctl_int(6)
+  ctl%h_mode = ctl_int(7)
+  ctl%h_rate = ctl_int(8) /= 0
+  ctl%balsara = ctl_int(9) /= 0
+  ctl%art_n = ctl_int(10)
+  ctl%has_strength = ctl_int(11) /= 0
+  ctl%has_mls = ctl_int(12) /= 0
  end subroutine bind_controls
 
  !> The first failed check of particle i (0: every declared check passes).

@@ -19,7 +19,7 @@
 !! epsilon [1].  R is a symmetric tensor in Voigt order (xx, yy, zz, xy, yz, xz).
 module sph_artificial_stress
  use sph_kinds, only: dp, min_parallel
- use kernel_cubic, only: shape_f
+ use pair_kernel, only: pair_kernel_t, shape_value
  implicit none
  private
  public :: artificial_stress, principal_axes, pair_factor
@@ -143,15 +143,16 @@ contains
   q(:,iq) = sn*colp + c*colq
  end subroutine rotate
 
- !> f_ij^n = (W(r_ij, h_ij)/W(dx_ij, h_ij))^n with the pair's mean spacing
- !! dx_ij = (dx_i + dx_j)/2, dx = (m/rho)^(1/d) [cm]; 0 if dx_ij >= 2 h_ij (W(dx_ij) = 0).
- pure real(dp) function pair_factor(spacing_i, spacing_j, q, hinv, nexp)
+ !> f_ij^n = (W(r_ij, h_ij)/W(dx_ij, h_ij))^n of the run's kernel with the pair's mean spacing
+ !! dx_ij = (dx_i + dx_j)/2, dx = (m/rho)^(1/d) [cm]; 0 if dx_ij >= R h_ij (W(dx_ij) = 0).
+ pure real(dp) function pair_factor(kc, spacing_i, spacing_j, q, hinv, nexp)
+  type(pair_kernel_t), intent(in) :: kc          !< the run's kernel
   real(dp), intent(in) :: spacing_i, spacing_j   !< the particles' spacings [cm]
   real(dp), intent(in) :: q                      !< r_ij/h_ij
   real(dp), intent(in) :: hinv                   !< 1/h_ij [1/cm]
   integer, intent(in) :: nexp
-  pair_factor = shape_f(0.5_dp*(spacing_i + spacing_j)*hinv)
-  if (pair_factor > 0.0_dp) pair_factor = (shape_f(q)/pair_factor)**nexp
+  pair_factor = shape_value(kc, 0.5_dp*(spacing_i + spacing_j)*hinv)
+  if (pair_factor > 0.0_dp) pair_factor = (shape_value(kc, q)/pair_factor)**nexp
  end function pair_factor
 
 end module sph_artificial_stress

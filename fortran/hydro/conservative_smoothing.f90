@@ -39,10 +39,11 @@
 !! caller then does not call this module at all).  Gather loops only (each
 !! particle sums over its own neighbour list, old values in, new values out):
 !! results are bitwise independent of the thread count.
+!! W is the run's kernel of a pair (pair_kernel).
 !! Units: those of the fields (cm/us, cm^2/us^2, Mbar); C_ij [g].
 module sph_smoothing
  use sph_kinds, only: dp, i8, min_parallel
- use kernel_cubic, only: kernel_norm, shape_f, h_power
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns, ghost_int_columns
  implicit none
  private
@@ -53,9 +54,9 @@ module sph_smoothing
 contains
 
  !> Smooth v [cm/us], e [cm^2/us^2] and (ns = n) S [Mbar] toward their kernel averages (see header).
- subroutine conservative_smoothing(n, ndim, ns, alpha, x, m, rho, h, mat, nstart, nlist, gl, v, &
-                                   e, s)
-  integer, intent(in) :: n, ndim, ns   !< ns = n with deviatoric stress, else 1 (unused)
+ subroutine conservative_smoothing(kc, n, ns, alpha, x, m, rho, h, mat, nstart, nlist, gl, v, e, s)
+  type(pair_kernel_t), intent(in) :: kc   !< the run's kernel
+  integer, intent(in) :: n, ns         !< ns = n with deviatoric stress, else 1 (unused)
   real(dp), intent(in) :: alpha        !< smoothing coefficient [1], 0 < alpha <= 1
   real(dp), intent(in) :: x(3,n), m(n), rho(n), h(n)
   integer, intent(in) :: mat(n)
@@ -65,12 +66,11 @@ contains
   real(dp), intent(inout) :: v(3,n), e(n), s(6,ns)
   real(dp), allocatable :: dinv(:), g(:), hot(:,:), vn(:,:), en(:), sn(:,:), se(:,:)
   integer, allocatable :: mate(:)
-  real(dp) :: sigma, cij, dvi(3), dei, heat, dsi(6), vij(3), dx(3), hinv, hs, rs, t, di
+  real(dp) :: cij, dvi(3), dei, heat, dsi(6), vij(3), dx(3), r2, hij, w, gw(3), di
   logical :: stress
   integer(i8) :: k
   integer :: i, j
 
-  sigma = kernel_norm(ndim)
   stress = ns == n
   ! What the pair loops read of a neighbour, packed contiguously: x, h, m, rho, then
   ! (second pass) v, e, 1/D.  g: 2 W(r_ij, h_ij)/(rho_i + rho_j) of every listed pair
@@ -95,24 +95,22 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(gl, n, hot, [k_x], [k_v])
-  !$omp parallel do default(none) schedule(static) private(j,k,dx,hinv,hs,rs,t,di) if(n >= min_parallel) &
-  !$omp shared(dinv, g, h, hot, m, mat, n, ndim, nstart, rho, sigma, x) &
-  !$omp shared(mate)
+  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp private(j,k,dx,r2,hij,w,gw,di) &
+  !$omp shared(dinv, g, h, hot, kc, m, mat, mate, n, nstart, rho, x)
   do i = 1, n
-   di = m(i)/rho(i)*sigma*h_power(1.0_dp/h(i), ndim)*shape_f(0.0_dp)
+   di = m(i)/rho(i)*self_w(kc, h(i))
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     g(k) = 0.0_dp
     if (mate(j) /= mat(i)) cycle
-    ! from operands that are the same bits for (j,i), with one division:
-    ! t = 1/((h_i + h_j)(rho_i + rho_j)), 1/h_ij = 2 (rho_i + rho_j) t
+    ! from operands that are the same bits for (j,i)
     dx = x(:,i) - hot(k_x:k_x+2,j)
-    hs = h(i) + hot(k_h,j)
-    rs = rho(i) + hot(k_rho,j)
-    t = 1.0_dp/(hs*rs)
-    hinv = 2.0_dp*rs*t
-    g(k) = (2.0_dp*hs*t)*sigma*h_power(hinv, ndim)* &
-           shape_f(sqrt(dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3))*hinv)
+    r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
+    hij = pair_h(h(i), hot(k_h,j))
+    if (.not. pair_inside(kc, r2, hij)) cycle
+    call pair_w_gradient(kc, dx, r2, hij, w, gw)
+    g(k) = 2.0_dp*w/(rho(i) + hot(k_rho,j))
     di = di + hot(k_m,j)*g(k)
    enddo
    dinv(i) = 1.0_dp/di

@@ -31,7 +31,7 @@
 !! so no second sum is needed.  The order each particle got is returned.
 module sph_mls
  use sph_kinds, only: dp, i8, min_parallel
- use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use sph_kinematics, only: velocity_rates
  use bnd_ghosts, only: ghost_list, ghost_columns
  implicit none
@@ -170,9 +170,10 @@ contains
  !! L_i(a,b) = sum_j (v_j - v_i)^a dphi_j(x_i)/dx^b, exact for linear velocity fields.
  !! Without rates the force pass forms L_i itself (pass2_*, fused mode).  Only the
  !! particles with flag = 1 are treated (the others keep what sph_kinematics gave them);
- !! summation density needs every particle flagged.
- subroutine mls_kinematics(n, ndim, order, mb, ng, x, v, h, m, nstart, nlist, gl, flag, &
+ !! summation density needs every particle flagged.  W_ij: the run's kernel (pair_kernel).
+ subroutine mls_kinematics(kc, n, ndim, order, mb, ng, x, v, h, m, nstart, nlist, gl, flag, &
                            summation, rates, rho, drhodt, divv, curlv, nneigh, gradv, coef, used)
+  type(pair_kernel_t), intent(in) :: kc       !< the run's kernel
   integer, intent(in) :: n, ndim, order, mb   !< requested basis order and its size
   integer, intent(in) :: ng                   !< ng = n: store L_i in gradv (strength), else 1
   logical, intent(in) :: rates                !< also form L_i, div v, drho/dt, |curl v|
@@ -188,13 +189,12 @@ contains
   real(dp), intent(inout) :: gradv(3,3,ng)    !< L_i = dv^a/dx^b [1/us] (ng = n)
   real(dp), intent(inout) :: coef(0:3,mb,n)   !< gamma_i, grad gamma_i [1, 1/cm]
   integer, intent(inout) :: used(n)           !< basis order used per particle
-  real(dp) :: sigma, dx(3), xi(3), p(max_basis), amat(max_basis,max_basis), &
+  real(dp) :: dx(3), xi(3), p(max_basis), amat(max_basis,max_basis), &
               damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), r2, hij, w, gw(3), w0, wsum
   real(dp), allocatable :: hot(:,:)
   integer(i8) :: k
   integer :: i, j, a, b, nn
 
-  sigma = kernel_norm(ndim)
   ! What the pair loops read of a neighbour (rows x, v, h, m), with the ghosts' columns.
   allocate(hot(8,n+gl%n))
   hot(1:3,1:n) = x
@@ -204,12 +204,12 @@ contains
   call ghost_columns(gl, n, hot, [1], [4])
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum) &
-  !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, m, mb, n, ndim, ng, nneigh, nstart) &
-  !$omp shared(order, rates, rho, sigma, summation, used, v, x)
+  !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, kc, m, mb, n, ndim, ng, nneigh) &
+  !$omp shared(nstart, order, rates, rho, summation, used, v, x)
   do i = 1, n
    if (flag(i) /= 1) cycle
    ! Moment matrix A_i (eq. 27) and its gradient; the self term is W(0) e_1 e_1^T.
-   w0 = sigma*h_power(1.0_dp/h(i), ndim)*shape_f(0.0_dp)
+   w0 = self_w(kc, h(i))
    amat(1:mb,1:mb) = 0.0_dp
    damat(:,1:mb,1:mb) = 0.0_dp
    amat(1,1) = w0
@@ -218,8 +218,8 @@ contains
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
-    if (r2 >= 4.0_dp*hij*hij) cycle
-    call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
+    if (.not. pair_inside(kc, r2, hij)) cycle
+    call pair_w_gradient(kc, dx, r2, hij, w, gw)
     nn = nn + 1
     wsum = wsum + hot(8,j)*w
     xi = -dx/h(i)
@@ -246,8 +246,8 @@ contains
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
-    if (r2 >= 4.0_dp*hij*hij) cycle
-    call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
+    if (.not. pair_inside(kc, r2, hij)) cycle
+    call pair_w_gradient(kc, dx, r2, hij, w, gw)
     gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), -dx/h(i), w, gw)
     dv = hot(4:6,j) - v(:,i)
     do b = 1, 3
@@ -260,54 +260,39 @@ contains
   !$omp end parallel do
  end subroutine mls_kinematics
 
- !> W_ij and grad_i W_ij for dx = x_i - x_j, r^2 = |dx|^2 and h_ij = (h_i + h_j)/2.
- pure subroutine pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
-  integer, intent(in) :: ndim
-  real(dp), intent(in) :: sigma, dx(3), r2, hij
-  real(dp), intent(out) :: w, gw(3)
-  real(dp) :: hinv, hd, r, q
-  hinv = 1.0_dp/hij
-  hd = sigma*h_power(hinv, ndim)
-  r = sqrt(r2)
-  q = r*hinv
-  w = hd*shape_f(q)
-  gw = 0.0_dp
-  if (r > 0.0_dp) gw = dx*(hd*hinv*shape_df(q)/r)
- end subroutine pair_kernel
-
  !> Separation dx = x_i - x_j, its square r2 and h_ij = (h_i + h_j)/2 of a pair.
  pure subroutine pair_separation(xi, xj, hi, hj, dx, r2, hij)
   real(dp), intent(in) :: xi(3), xj(3), hi, hj
   real(dp), intent(out) :: dx(3), r2, hij
   dx = xi - xj
   r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
-  hij = 0.5_dp*(hi + hj)
+  hij = pair_h(hi, hj)
  end subroutine pair_separation
 
  !> Partition-of-unity sums sum_j phi_j(x_i) and sum_j grad phi_j(x_i), self included (eq. 24).
- subroutine mls_shape_sums(n, ndim, mb, x, h, nstart, nlist, coef, phisum, gphisum)
+ subroutine mls_shape_sums(kc, n, ndim, mb, x, h, nstart, nlist, coef, phisum, gphisum)
+  type(pair_kernel_t), intent(in) :: kc       !< the run's kernel
   integer, intent(in) :: n, ndim, mb
   real(dp), intent(in) :: x(3,n), h(n), coef(0:3,mb,n)
   integer(i8), intent(in) :: nstart(n+1)
   integer, intent(in) :: nlist(*)
   real(dp), intent(out) :: phisum(n), gphisum(3,n)
-  real(dp) :: sigma, dx(3), r2, hij, w, gw(3), p(max_basis), c(0:3)
+  real(dp) :: dx(3), r2, hij, w, gw(3), p(max_basis), c(0:3)
   integer(i8) :: k
   integer :: i, j
 
-  sigma = kernel_norm(ndim)
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) private(j,k,dx,r2,hij,w,gw,p,c) &
-  !$omp shared(coef, gphisum, h, mb, n, ndim, nstart, phisum, sigma, x)
+  !$omp shared(coef, gphisum, h, kc, mb, n, ndim, nstart, phisum, x)
   do i = 1, n
-   call pair_kernel(ndim, sigma, [0.0_dp, 0.0_dp, 0.0_dp], 0.0_dp, h(i), w, gw)
+   w = self_w(kc, h(i))
    c = coef(:,1,i)                     ! p(0) = e_1
    phisum(i) = w*c(0)
    gphisum(:,i) = w*c(1:3)
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     call pair_separation(x(:,i), x(:,j), h(i), h(j), dx, r2, hij)
-    if (r2 >= 4.0_dp*hij*hij) cycle
-    call pair_kernel(ndim, sigma, dx, r2, hij, w, gw)
+    if (.not. pair_inside(kc, r2, hij)) cycle
+    call pair_w_gradient(kc, dx, r2, hij, w, gw)
     call basis(ndim, mb, -dx/h(i), p)
     c = matmul(coef(:,:,i), p(1:mb))
     phisum(i) = phisum(i) + w*c(0)

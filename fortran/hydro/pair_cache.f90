@@ -2,9 +2,11 @@
 !! and a half instead of ten scattered arrays): named rows of one array, and the tensors the
 !! packages need.  The particle i side of a pair reads the same copies, so both sides use the
 !! same bits.  Ghost particles (and later halo copies) are further columns, n+1 .. n+ng,
-!! transformed copies of their sources' (bnd_ghosts).
+!! transformed copies of their sources' (bnd_ghosts).  The cache also carries the run's kernel
+!! (pair_kernel), so that every force pass reads W_ij from the one choice.
 module pair_cache
  use sph_kinds, only: dp, min_parallel
+ use pair_kernel, only: pair_kernel_t
  use viscosity, only: balsara_factor
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns
  implicit none
@@ -25,6 +27,7 @@ module pair_cache
 
  !> The neighbour data of the force pass.
  type, public :: force_cache
+  type(pair_kernel_t) :: kern           !< the run's kernel
   real(dp), allocatable :: hot(:,:)     !< (n_force_rows, j)
   real(dp), allocatable :: s(:,:)       !< S_j [Mbar], Voigt (6, j), with strength
   real(dp), allocatable :: srho2(:,:)   !< S_j/rho_j^2 (6, j), with strength
@@ -35,8 +38,9 @@ module pair_cache
 contains
 
  !> The force pass's neighbour data of n particles (strength: ns = n; art: nr = n).
- subroutine build_force_cache(n, ndim, ns, nr, balsara, x, v, h, m, rho, p, cs, divv, curlv, &
+ subroutine build_force_cache(kc, n, ndim, ns, nr, balsara, x, v, h, m, rho, p, cs, divv, curlv, &
                               s, rart, gl, cache)
+  type(pair_kernel_t), intent(in) :: kc   !< the run's kernel
   integer, intent(in) :: n, ndim, ns, nr
   logical, intent(in) :: balsara
   real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n), rho(n), p(n), cs(n), divv(n), curlv(n)
@@ -46,6 +50,7 @@ contains
   integer :: i, nt
 
   nt = n + gl%n
+  cache%kern = kc
   allocate(cache%hot(n_force_rows,nt))
   if (ns == n) allocate(cache%s(6,nt), cache%srho2(6,nt))
   if (nr == n) allocate(cache%rart(6,nt), cache%spacing(nt))

@@ -21,10 +21,10 @@
 !!    V_j = m_j/rho_j (rho on entry), and then div v, |curl v|, the density
 !!    rate and dv/dx from the corrected gradient, exact for linear velocity
 !!    fields also at free surfaces.  Without it (nb = 1) no matrix is formed.
-!! W_ij uses the symmetrised smoothing length h_ij = (h_i + h_j)/2.
+!! W_ij and grad_i W_ij are the run's kernel of a pair (pair_kernel), at h_ij = (h_i + h_j)/2.
 module sph_kinematics
  use sph_kinds, only: dp, i8, min_parallel
- use kernel_cubic, only: kernel_norm, shape_f, shape_df, h_power
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use sph_renormalise, only: correction_matrix, apply_correction
  use bnd_ghosts, only: ghost_list, ghost_columns
  implicit none
@@ -37,8 +37,9 @@ module sph_kinematics
 contains
 
  !> Density (eq. 7) or its rate (eq. 1), div v, |curl v|, (strength) dv/dx (eq. 11), (nb = n) B_i.
- subroutine kinematics(n, ndim, ng, nb, x, v, h, m, nstart, nlist, ghosts, summation, rho, drhodt, &
-                       divv, curlv, nneigh, gradv, bmat)
+ subroutine kinematics(kc, n, ndim, ng, nb, x, v, h, m, nstart, nlist, ghosts, summation, rho, &
+                       drhodt, divv, curlv, nneigh, gradv, bmat)
+  type(pair_kernel_t), intent(in) :: kc  !< the run's kernel
   integer, intent(in) :: n, ndim, ng   !< ng = n with strength, else 1 (gradv unused)
   integer, intent(in) :: nb            !< nb = n: renormalise (bmat formed), else 1 (unused)
   real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n)
@@ -51,14 +52,13 @@ contains
   integer, intent(out) :: nneigh(n)         !< neighbours inside the support
   real(dp), intent(out) :: gradv(3,3,ng)    !< velocity gradient dv^a/dx^b [1/us] (ng = n)
   real(dp), intent(out) :: bmat(3,3,nb)     !< correction matrices B_i [1] (nb = n)
-  real(dp) :: sigma, dx(3), dv(3), gw(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
-              mj, r, hinv, hd, q, wsum, rhoi
+  real(dp) :: dx(3), dv(3), gw(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
+              mj, r2, hij, w, wsum, rhoi
   real(dp), allocatable :: hot(:,:)
   logical :: with_grad, own_volumes, renorm
   integer(i8) :: k
   integer :: i, j, a, nn
 
-  sigma = kernel_norm(ndim)
   with_grad = ng == n
   renorm = nb == n .and. n > 0
   ! gradient volumes m_j/rho_j differ from the sums'
@@ -78,11 +78,11 @@ contains
   !$omp end parallel do
   call ghost_columns(ghosts, n, hot, [k_x], [k_v])
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
-  !$omp private(j,k,a,nn,mj,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r,hinv,hd,q,wsum,rhoi) &
-  !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, m, n, ndim, nneigh, nstart) &
-  !$omp shared(own_volumes, renorm, rho, sigma, summation, v, with_grad, x)
+  !$omp private(j,k,a,nn,mj,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r2,hij,w,wsum,rhoi) &
+  !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, kc, m, n, ndim, nneigh, nstart) &
+  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x)
   do i = 1, n
-   wsum = m(i)*sigma*h_power(1.0_dp/h(i), ndim)*shape_f(0.0_dp)
+   wsum = m(i)*self_w(kc, h(i))
    gv = 0.0_dp
    gl = 0.0_dp
    gm = 0.0_dp
@@ -90,16 +90,15 @@ contains
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     dx = x(:,i) - hot(k_x:k_x+2,j)
-    r = sqrt(dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3))
-    hinv = 2.0_dp/(h(i) + hot(k_h,j))
-    q = r*hinv
-    if (q >= 2.0_dp) cycle
+    r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
+    hij = pair_h(h(i), hot(k_h,j))
+    if (.not. pair_inside(kc, r2, hij)) cycle
     nn = nn + 1
-    hd = sigma*h_power(hinv, ndim)
+    call pair_w_gradient(kc, dx, r2, hij, w, gw)
     mj = hot(k_mv,j)
-    wsum = wsum + mj*hd*shape_f(q)
-    if (r <= 0.0_dp) cycle
-    gw = dx*(mj*hd*hinv*shape_df(q)/r)
+    wsum = wsum + mj*w
+    if (r2 <= 0.0_dp) cycle
+    gw = gw*mj
     dv = v(:,i) - hot(k_v:k_v+2,j)
     do a = 1, 3
      gv(:,a) = gv(:,a) + dv*gw(a)

@@ -18,7 +18,7 @@
 !!
 !! Time step: an MLS particle's signal speed is multiplied by max(1, h_i sum_j |g_ij| / kappa_d),
 !! the ratio of its gradient operator's row sum (a Gershgorin bound of the highest frequency) to
-!! that of standard SPH inside a lattice, kappa_d / h (kernel_cubic's gradient_norm): ~1 or
+!! that of standard SPH inside a lattice, kappa_d / h (the run's kernel's grad_norm): ~1 or
 !! below for the linear basis, up to ~2 for the quadratic one (measured: the quadratic 2D box
 !! of tests/physics/test_stress_difference.py gains 12% energy at cfl 0.3 without the factor).
 !!
@@ -26,8 +26,7 @@
 !! the A_i pass of sph_mls, and SPH particles' velocity gradients with the volumes of eq. 11.
 module pass2_mls
  use sph_kinds, only: dp, i8, min_parallel
- use kernel_cubic, only: kernel_norm, gradient_norm
- use pair_kernel, only: pair_h, pair_gradient, pair_w
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_gradient, pair_w
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, &
                        c_p
  use viscosity, only: viscosity_params, pair_viscosity
@@ -60,18 +59,18 @@ contains
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused, else read
-  real(dp) :: sigma, kappa, dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
+  real(dp) :: dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
               rij(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, &
               pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi
   logical :: mls_i, mls_j
+  type(pair_kernel_t) :: kc
   integer(i8) :: k
   integer :: i, j, c, nn
 
-  sigma = kernel_norm(ndim)
-  kappa = gradient_norm(ndim)
+  kc = cache%kern
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, mls_flag) &
-  !$omp shared(fused, sigma, kappa, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
+  !$omp shared(fused, kc, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &
   !$omp private(hinv, hd, vdotx, muabs, pij, pri, ai, dei, mumax, mj, fij, w, voli, rowm, hi) &
   !$omp private(mls_i, mls_j)
@@ -95,9 +94,9 @@ contains
     dx = cache%hot(c_x:c_x+2,i) - cache%hot(c_x:c_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(hi, cache%hot(c_h,j))
-    if (r2 >= 4.0_dp*hij*hij) cycle
+    if (.not. pair_inside(kc, r2, hij)) cycle
     nn = nn + 1                  ! (a coincident neighbour still has W(0))
-    call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
+    call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
     if (fused .and. .not. mls_i) then
      gk = gw*cache%hot(c_vol,j)
@@ -112,7 +111,7 @@ contains
                         cache%hot(c_rho,j), pij, muabs)
     mumax = max(mumax, muabs)
     if (art) then
-     fij = pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
+     fij = pair_factor(kc, cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
      rij = (mj*fij)*(cache%rart(:,i) + cache%rart(:,j))
      ai = ai + voigt_dot(rij, gw)
      tg = voigt_dot((mj*fij)*cache%rart(:,i), gw)
@@ -122,7 +121,7 @@ contains
     ! g1 = grad phi_j(x_i) and g2 = grad phi_i(x_j) (force in asd), or SPH (eq. 8);
     ! either part is antisymmetric on its own, so methods may differ per material.
     mls_j = mls_flag(j) == 1
-    if (mls_i .or. mls_j) w = pair_w(r2, hinv, hd)
+    if (mls_i .or. mls_j) w = pair_w(kc, r2, rinv, hinv, hd)
     if (mls_i) then
      g1 = mls_shape_gradient(mb, ndim, ci(:,1:mb), -dx/hi, w, gw)
      rowm = rowm + sqrt(g1(1)*g1(1) + g1(2)*g1(2) + g1(3)*g1(3))
@@ -166,7 +165,7 @@ contains
    a(:,i) = ai
    dedt(i) = dei
    vsig(i) = cache%hot(c_cs,i) + 1.2_dp*(visc%alpha*cache%hot(c_cs,i) + visc%beta*mumax)
-   if (rowm*hi > kappa) vsig(i) = vsig(i)*(rowm*hi/kappa)
+   if (rowm*hi > kc%grad_norm) vsig(i) = vsig(i)*(rowm*hi/kc%grad_norm)
   enddo
   !$omp end parallel do
  end subroutine forces_mls

@@ -23,8 +23,7 @@
 !! counts and (strength) dv/dx, and sph_kinematics is not called: one pair pass per step.
 module pass2_sph
  use sph_kinds, only: dp, i8, min_parallel
- use kernel_cubic, only: kernel_norm
- use pair_kernel, only: pair_h, pair_gradient
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor
@@ -51,14 +50,15 @@ contains
   real(dp), intent(inout) :: drhodt(n), divv(n), curlv(n)   !< formed when fused
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused (strength)
-  real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), &
+  real(dp) :: dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), &
               r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij
+  type(pair_kernel_t) :: kc
   integer(i8) :: k
   integer :: i, j, c, nn
 
-  sigma = kernel_norm(ndim)
+  kc = cache%kern
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
-  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, sigma, a, dedt) &
+  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, kc, a, dedt) &
   !$omp shared(vsig, drhodt, divv, curlv, nneigh, gradv) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij)
@@ -76,10 +76,10 @@ contains
     dx = cache%hot(c_x:c_x+2,i) - cache%hot(c_x:c_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
-    if (r2 >= 4.0_dp*hij*hij) cycle
+    if (.not. pair_inside(kc, r2, hij)) cycle
     nn = nn + 1
     if (r2 <= 0.0_dp) cycle
-    call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
+    call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
     if (fused) then
      gk = gw*cache%hot(c_vol,j)
@@ -94,7 +94,7 @@ contains
                         cache%hot(c_rho,j), pij, muabs)
     mumax = max(mumax, muabs)
     if (art) then
-     fij = pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
+     fij = pair_factor(kc, cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
      rij = (mj*fij)*(cache%rart(:,i) + cache%rart(:,j))
      ai = ai + voigt_dot(rij, gw)
      tg = voigt_dot((mj*fij)*cache%rart(:,i), gw)

@@ -28,8 +28,7 @@
 !! form.  With the artificial stress its pair terms are added as in pass2_sph.
 module pass2_stress_difference
  use sph_kinds, only: dp, i8, min_parallel
- use kernel_cubic, only: kernel_norm
- use pair_kernel, only: pair_h, pair_gradient
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_cs, c_fbal, c_vol, c_p
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor
@@ -55,16 +54,17 @@ contains
   real(dp), intent(in) :: divv(n)        !< renormalised div v [1/us] (pass 1)
   real(dp), intent(in) :: gradv(3,3,*)   !< renormalised dv^a/dx^b [1/us] (pass 1, strength)
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
-  real(dp) :: sigma, dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
+  real(dp) :: dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
               sgs(6), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, ai(3), dei, mumax, mj, fij, &
               pi_, rhoi, vj
+  type(pair_kernel_t) :: kc
   integer(i8) :: k
   integer :: i, j
 
-  sigma = kernel_norm(ndim)
+  kc = cache%kern
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, bmat, divv, gradv) &
-  !$omp shared(sigma, a, dedt, vsig) &
+  !$omp shared(kc, a, dedt, vsig) &
   !$omp private(j, k, dx, dv, gw, gb, tg, asd, dsum, bi, rij, sgs, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, ai, dei, mumax, mj, fij, pi_, rhoi, vj)
   do i = 1, n
@@ -81,9 +81,9 @@ contains
     dx = cache%hot(c_x:c_x+2,i) - cache%hot(c_x:c_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
-    if (r2 >= 4.0_dp*hij*hij) cycle
+    if (.not. pair_inside(kc, r2, hij)) cycle
     if (r2 <= 0.0_dp) cycle
-    call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
+    call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
     vdotx = dv(1)*dx(1) + dv(2)*dx(2) + dv(3)*dx(3)
     mj = cache%hot(c_m,j)
@@ -92,7 +92,7 @@ contains
                         pij, muabs)
     mumax = max(mumax, muabs)
     if (art) then
-     fij = pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
+     fij = pair_factor(kc, cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
      rij = (mj*fij)*(cache%rart(:,i) + cache%rart(:,j))
      ai = ai + voigt_dot(rij, gw)
      tg = voigt_dot((mj*fij)*cache%rart(:,i), gw)

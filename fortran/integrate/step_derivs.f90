@@ -22,6 +22,7 @@ module step_derivs
  use sph_mls, only: mls_kinematics, basis_size, mls_ghost_coefficients
  use viscosity, only: viscosity_params
  use pair_cache, only: force_cache, build_force_cache
+ use pair_kernel, only: pair_kernel_t, kernel_choice
  use pass2_sph, only: forces_sph
  use pass2_stress_difference, only: forces_stress_difference
  use pass2_mls, only: forces_mls
@@ -46,10 +47,12 @@ contains
   integer, allocatable :: order_used(:), mls_flag(:), flage(:)
   type(force_cache) :: cache
   type(viscosity_params) :: visc
+  type(pair_kernel_t) :: kc
   logical :: fused, any_mls, all_mls, summation, art
   integer :: ns, nb, nr, nm, mb
 
   ns = size(ps%s, 2)
+  kc = kernel_choice(ctl%kernel, ctl%ndim)
   summation = .not. ctl%continuity
   allocate(gradv(3,3,ns))
   ! Correction matrices only for the stress-difference method; MLS coefficients only when
@@ -75,10 +78,10 @@ contains
   fused = .not. ctl%balsara .and. ctl%method /= method_stress_difference .and. &
           (.not. summation .or. all_mls)
   if (.not. (fused .or. all_mls)) &
-   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, ps%h, ps%m, nl%start, nl%list, gl, &
+   call kinematics(kc, ps%n, ctl%ndim, ns, nb, ps%x, ps%v, ps%h, ps%m, nl%start, nl%list, gl, &
                    summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat)
   order_used = -1
-  if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, ps%h, &
+  if (any_mls) call mls_kinematics(kc, ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, ps%h, &
                                    ps%m, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
                                    .not. fused, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, &
                                    gradv, coef, order_used)
@@ -92,7 +95,7 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, ps%h, ps%m, ps%rho, &
+  call build_force_cache(kc, ps%n, ctl%ndim, ns, nr, ctl%balsara, ps%x, ps%v, ps%h, ps%m, ps%rho, &
                          ps%p, ps%cs, ps%divv, ps%curlv, ps%s, rart, gl, cache)
   if (any_mls) then
    ! the ghosts' coefficients and methods are their sources', seen through the boundary

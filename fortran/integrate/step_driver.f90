@@ -12,6 +12,8 @@ module step_driver
  use step_leapfrog, only: kick_drift, kick, half_step
  use step_timestep, only: timestep, first_bad
  use sph_smoothing, only: conservative_smoothing
+ use pair_kernel, only: kernel_choice
+ use kernels, only: kernel_support
  implicit none
  private
  public :: advance, step_derivatives_and_dt
@@ -29,6 +31,7 @@ contains
   type(neighbour_list) :: nl
   type(ghost_list) :: gl
   nl%skin = ctl%skin
+  nl%reach = 0.5_dp*kernel_support(ctl%kernel)
   call derivatives(ps, ctl, mt, nl, gl)
   call timestep(ps, ctl, dt, limiter)
   call first_bad(ps, ctl, bad, check)
@@ -51,6 +54,7 @@ contains
   logical :: last
 
   nl%skin = ctl%skin
+  nl%reach = 0.5_dp*kernel_support(ctl%kernel)
   builds = 0
   nsteps = 0
   status = status_done
@@ -71,9 +75,9 @@ contains
    call derivatives(ps, ctl, mt, nl, gl)
    call kick(ps, ctl, mt, dtu, hs)
    if (ctl%smoothing_alpha > 0.0_dp) &
-    call conservative_smoothing(ps%n, ctl%ndim, size(ps%s, 2), ctl%smoothing_alpha, ps%x, &
-                                ps%m, ps%rho, ps%h, ps%mat, nl%start, nl%list, gl, ps%v, &
-                                ps%e, ps%s)
+    call conservative_smoothing(kernel_choice(ctl%kernel, ctl%ndim), ps%n, size(ps%s, 2), &
+                                ctl%smoothing_alpha, ps%x, ps%m, ps%rho, ps%h, ps%mat, &
+                                nl%start, nl%list, gl, ps%v, ps%e, ps%s)
    t = merge(t_end, t + dtu, last)
    nsteps = nsteps + 1
    call timestep(ps, ctl, dt, limiter)

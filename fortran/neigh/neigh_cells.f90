@@ -1,8 +1,9 @@
 !> Neighbour search with a uniform cell list: O(N), variable h, OpenMP, gather.
 !!
 !! Particles i and j are neighbours when |x_i - x_j| < f (h_i + h_j), i.e.
-!! inside the support 2 h_ij of the symmetrised kernel, h_ij = (h_i + h_j)/2
-!! (f = 1, or 1 + skin for a reusable list).  The list is symmetric, so every
+!! inside the support R h_ij of the symmetrised kernel, h_ij = (h_i + h_j)/2, for
+!! f = R/2 (the kernel's reach: 1 for the cubic and Wendland kernels, 3/2 for the
+!! quintic), or (R/2)(1 + skin) for a reusable list.  The list is symmetric, so every
 !! pair force is antisymmetric.  Cells are sized by the mean h (a particle
 !! scans the cells within its own reach, about 5 per axis), not the largest, so
 !! one large debris particle does not slow everybody down:
@@ -16,12 +17,12 @@
 !! before it is filled, so no neighbour is ever dropped and there is no cap on
 !! neighbour counts.
 !!
-!! A `neighbour_list` is reused over several steps: built with f = 1 + skin
+!! A `neighbour_list` is reused over several steps: built with f = reach (1 + skin)
 !! from the reference positions x0 and lengths h0 (caller-owned state, so that
-!! a restarted run rebuilds exactly the list it had), it stays valid while
-!! every particle satisfies |x_i - x0_i| + (h_i - h0_i) <= skin h0_i (then no
-!! pair closer than h_i + h_j can be missing); the pair loops skip candidates
-!! outside the support.
+!! a restarted run rebuilds exactly the list it had), it stays valid while every
+!! particle satisfies |x_i - x0_i| + reach (h_i - h0_i) <= skin reach h0_i (then no
+!! pair closer than reach (h_i + h_j) can be missing); the pair loops skip
+!! candidates outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
  use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes
@@ -31,7 +32,9 @@ module neigh_cells
 
  !> A reusable neighbour list (its reference positions are kept by the caller).
  type, public :: neighbour_list
-  real(dp) :: skin = 0.15_dp             !< extra reach, relative to h
+  real(dp) :: skin = 0.15_dp             !< extra reach, relative to the support
+  real(dp) :: reach = 1.0_dp             !< the kernel's support radius R/2: pairs closer
+                                         !< than reach (h_i + h_j) interact
   integer(i8), allocatable :: start(:)   !< neighbours of i: list(start(i):start(i+1)-1)
   integer, allocatable :: list(:)
   integer, allocatable :: count(:)
@@ -64,6 +67,7 @@ contains
   real(dp), intent(in) :: planes(3, max_planes)
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
+  real(dp) :: f
   logical :: valid
   integer :: i, nt
 
@@ -72,7 +76,8 @@ contains
    !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
    !$omp shared(h, h0, n, nl, x, x0)
    do i = 1, n
-    valid = valid .and. norm2(x(:,i) - x0(:,i)) + (h(i) - h0(i)) <= nl%skin*h0(i)
+    valid = valid .and. norm2(x(:,i) - x0(:,i)) + nl%reach*(h(i) - h0(i)) <= &
+                        nl%skin*nl%reach*h0(i)
    enddo
    !$omp end parallel do
   endif
@@ -81,20 +86,21 @@ contains
    x0 = x
    h0 = h
   endif
-  call make_ghosts(planes, n, x0, h0, 1.0_dp + nl%skin, gl)
+  f = nl%reach*(1.0_dp + nl%skin)
+  call make_ghosts(planes, n, x0, h0, f, gl)
   nt = n + gl%n
   if (allocated(nl%start)) then
    if (size(nl%start) /= nt + 1) deallocate(nl%start, nl%count)
   endif
   if (.not. allocated(nl%start)) allocate(nl%start(nt+1), nl%count(nt))
   if (gl%n == 0) then
-   call build_neighbours(n, ndim, x0, h0, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+   call build_neighbours(n, ndim, x0, h0, f, nl%start, nl%list, nl%count)
   else
    allocate(xe(3,nt), he(nt))
    call ghost_positions(gl, n, x0, xe)
    he(1:n) = h0
    he(n+1:nt) = h0(gl%src)
-   call build_neighbours(nt, ndim, xe, he, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+   call build_neighbours(nt, ndim, xe, he, f, nl%start, nl%list, nl%count)
   endif
   nl%builds = nl%builds + 1
  end subroutine update_neighbours

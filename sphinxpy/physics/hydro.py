@@ -13,6 +13,16 @@ from __future__ import annotations
 from sphinxpy.keywords import POSITIVE, Param, Range, Section
 from sphinxpy.physics.registry import Control, Field, Package
 
+#: The smoothing kernels and their codes in fortran/kernel/kernels.f90 (kern_*); each keeps
+#: its usual h convention (docs/kernels.md).
+KERNELS = {
+    "cubic": 0,          # W4 cubic B-spline (Monaghan & Lattanzio 1985), support 2h
+    "quintic": 1,        # M6 quintic B-spline (Price 2012), support 3h
+    "wendland-c2": 2,    # Wendland (1995) C2, normalised as Dehnen & Aly (2012), support 2h
+    "wendland-c4": 3,    # Wendland C4, support 2h
+    "wendland-c6": 4,    # Wendland C6, support 2h
+}
+
 TIME = Section("time", "Time stepping.", required=True, params=(
     Param("stop", "real", "End time of the run.", dimension="time", range=POSITIVE,
           required=True, example="0.2"),
@@ -32,6 +42,10 @@ HYDRO = Section("hydro", "SPH hydrodynamics options.", params=(
           choices=("summation", "continuity")),
     Param("smoothing", "choice", "density: h = eta (m/rho)^(1/d); rate: dh/dt = (h/d) div v; "
           "fixed: constant h.", default="density", choices=("density", "rate", "fixed")),
+    Param("kernel", "choice", "Smoothing kernel of every pair sum: cubic B-spline (support "
+          "2h), quintic B-spline (support 3h), Wendland C2, C4, C6 (support 2h). Each keeps "
+          "its own h convention, so h_over_dx does not carry over between kernels "
+          "(docs/kernels.md).", default="cubic", choices=tuple(KERNELS)),
 ))
 
 
@@ -100,6 +114,8 @@ PACKAGE = Package(
                 from_deck=lambda d: d.section("hydro")["density"]),
         Control("continuity", "bool", doc="the density follows eq. 1 (integrated)",
                 derive=lambda c: c["density"] == "continuity"),
+        Control("kernel", "choice", "cubic", "smoothing kernel of the pair sums", codes=KERNELS,
+                from_deck=lambda d: d.section("hydro")["kernel"]),
         Control("h_mode", "choice", "density", "how h evolves",
                 codes={"fixed": 0, "density": 1, "rate": 2},
                 from_deck=lambda d: d.section("hydro")["smoothing"]),
@@ -110,7 +126,8 @@ PACKAGE = Package(
         Control("cfl", "real", 0.3, "Courant number", from_deck=lambda d: d.section("time")["cfl"]),
         Control("dt_min", "real", 1e-12, "time-step floor [us]",
                 from_deck=lambda d: d.section("time")["dt_min"]),
-        Control("skin", "real", 0.15, "neighbour-list reach beyond the support, relative to h"),
+        Control("skin", "real", 0.15, "neighbour-list reach beyond the support, relative to "
+                "the support"),
         Control("domain", "real", (-1e300,) * 3 + (1e300,) * 3, "lower and upper corner of "
                 "the domain [cm]", width=6, from_deck=_domain),
     ),
@@ -118,4 +135,4 @@ PACKAGE = Package(
     scratch_bytes=lambda ndim, controls: 8 * 25,   # packed pair-loop copies and half kicks
 )
 
-__all__ = ["PACKAGE", "TIME", "HYDRO"]
+__all__ = ["PACKAGE", "TIME", "HYDRO", "KERNELS"]

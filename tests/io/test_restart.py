@@ -427,11 +427,18 @@ def test_documentation_covers_the_file(tmp_path, started):
 V1 = Path(__file__).resolve().parents[1] / "data"
 
 
-@pytest.mark.parametrize("name", ["restart_v1_sod.h5", "restart_v1_flyer_jc.h5"])
+#: Largest relative difference of a continued version-1 run from an uninterrupted one: 0 (bit
+#: for bit) unless the numerics of the file's deck changed since it was written
+#: (docs/numerics-changes.md: the Sod deck's summation density, change 1).
+V1_TOLERANCE = {"restart_v1_sod.h5": 1e-12, "restart_v1_flyer_jc.h5": 0.0}
+
+
+@pytest.mark.parametrize("name", sorted(V1_TOLERANCE))
 def test_version_1_files_continue_bitwise(name):
     """A file written by sphinxpy 0.1.0 before the refactor (format 1: no ids, EOS table only)
     is read, and the run continued from it equals an uninterrupted run of the same deck to
-    the stop time (which also stopped at the checkpoint's time), bit for bit."""
+    the stop time (which also stopped at the checkpoint's time), bit for bit where the deck's
+    numerics are those the file was written with (V1_TOLERANCE)."""
     data = read_restart(V1 / name)
     assert data.format_version == 1
     assert np.array_equal(data.arrays["id"], np.arange(data.n_particles))
@@ -443,5 +450,11 @@ def test_version_1_files_continue_bitwise(name):
     reference = simulate(deck, data.time)
     reference.advance_to(stop)
     assert continued.state.step == reference.state.step
+    tol = V1_TOLERANCE[name]
     for key, arr in reference.state.arrays(kept_only=True).items():
-        assert np.array_equal(arr, getattr(continued.state, key)), f"{name}: {key} differs"
+        got = getattr(continued.state, key)
+        if tol == 0.0 or arr.dtype.kind != "f":
+            assert np.array_equal(arr, got), f"{name}: {key} differs"
+        else:
+            err = np.abs(got - arr).max() / max(np.abs(arr).max(), 1e-300)
+            assert err <= tol, f"{name}: {key} differs by {err:.2e} (tolerance {tol:.0e})"

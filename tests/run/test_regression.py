@@ -3,7 +3,7 @@ problems, bit for bit, with 1 and with 2 OpenMP threads.
 
 The checksums in ``tests/data/regression_checksums.json`` were recorded before the
 architecture refactor (issue 9) and change only with a deliberate change of the
-numerics; such a change regenerates them (``python tests/test_regression.py --record``)
+numerics; such a change regenerates them (``python tests/run/test_regression.py --record``)
 and says why in ``docs/numerics-changes.md``.  A mismatch names the case and the
 first array that differs.
 """
