@@ -6,13 +6,19 @@ what is wrong and what to do, and the command line prints it without a traceback
 * :class:`SetupError`: a deck that parses but describes a set-up that cannot be built
   (a body that holds no particle, a pressure the EOS cannot reach);
 * :class:`RestartError`: a restart file that cannot be written, read or restored;
+* :class:`OutputError`: an output folder or file that cannot be made or written (a folder
+  that is a file or is read-only, a path too long, a full disk);
 * :class:`CoreError`: the compiled core was asked for something it does not know;
 * :class:`RunFailure`: a run stopped on a bad state (the message is the diagnostic);
 * :class:`RunInterrupted`: a run stopped on request after writing a checkpoint.
+
+:class:`SetupWarning` is a set-up that is built but that the user should know about (a
+body density off its material's reference density, a yield stress above the shear
+modulus, few neighbours); the command line prints it as one line.
 """
 
-__all__ = ["printable", "SphinxError", "DeckError", "SetupError", "RestartError", "CoreError", "RunFailure",
-           "RunInterrupted"]
+__all__ = ["printable", "SphinxError", "DeckError", "SetupError", "RestartError", "OutputError",
+           "CoreError", "RunFailure", "RunInterrupted", "SetupWarning"]
 
 
 def printable(text):
@@ -63,6 +69,10 @@ class RestartError(SphinxError):
     """A restart file that cannot be written, read or restored; one-line message."""
 
 
+class OutputError(SphinxError):
+    """An output folder or file that cannot be made or written; one-line message."""
+
+
 class CoreError(SphinxError):
     """A request the compiled core cannot serve (an unknown code, a bad argument)."""
 
@@ -73,3 +83,7 @@ class RunFailure(SphinxError):
 
 class RunInterrupted(SphinxError):
     """A run stopped on request (signal or STOP file) after writing a checkpoint."""
+
+
+class SetupWarning(UserWarning):
+    """A set-up that is built but that the user should know about; one-line message."""

@@ -40,15 +40,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from sphinxpy.units import parse_unit
+
 __all__ = ["Sourced", "Preset", "PRESETS", "preset"]
 
 # Unit factors to internal units.
-GPA = 0.01          # GPa -> Mbar
-MPA = 1.0e-5        # MPa -> Mbar
-KBAR = 1.0e-3       # kbar -> Mbar
-KM_S = 0.1          # km/s -> cm/us
-MJ_KG = 0.01        # MJ/kg -> cm^2/us^2
-J_GK = 1.0e-5       # J/(g K) -> cm^2/us^2/K (1 J/g = 1e7 erg/g = 1e7 cm^2/s^2 = 1e-5 cm^2/us^2)
+# The units of the sources' tables, as factors to internal units (sphinxpy.units, exact).
+GPA = parse_unit("GPa").factor_to_internal        # -> Mbar
+MPA = parse_unit("MPa").factor_to_internal        # -> Mbar
+KBAR = parse_unit("kbar").factor_to_internal      # -> Mbar
+KM_S = parse_unit("km/s").factor_to_internal      # -> cm/us
+MJ_KG = parse_unit("MJ/kg").factor_to_internal    # -> cm^2/us^2
+J_GK = parse_unit("J/g/K").factor_to_internal     # -> cm^2/us^2/K
 
 
 @dataclass(frozen=True)
@@ -97,6 +100,10 @@ class Preset:
         T = t_room + e/cv (the thermal strength models).  Handbooks give c_p;
         for solids c_p - c_v is a few per cent at room temperature, below the
         accuracy of T = t_room + e/cv itself, and c_p is used.
+    strength : str
+        The strength model the preset brings (``strength = none`` in the deck runs it as
+        a fluid): ``johnson-cook`` where the preset has Johnson & Cook's constants,
+        ``epp`` (elastic-perfectly plastic with ``shear`` and ``yield``) otherwise.
     steinberg_guinan : Sourced or None
         ``sg_g0``, ``sg_y0``, ``sg_ymax`` [Mbar], ``sg_beta``, ``sg_n``, ``sg_gp`` =
         G'_P/G0 and ``sg_yp`` = Y'_P/Y0 [1/Mbar] (equal, as SCG 1980 assume), ``sg_gt``
@@ -115,6 +122,10 @@ class Preset:
     steinberg_guinan: Sourced = None
     eos: str = "gruneisen"
 
+    @property
+    def strength(self) -> str:
+        return "johnson-cook" if self.johnson_cook is not None else "epp"
+
     def constant_sets(self):
         """Return ``(group name, Sourced)`` of every constant group the preset has."""
         groups = ("density", "gruneisen", "elastic", "thermal", "tillotson", "johnson_cook",
@@ -123,7 +134,8 @@ class Preset:
 
     def deck_values(self):
         """Return the ``material`` keyword values of the preset (internal units)."""
-        values = {"eos": self.eos, **self.density.values, **self.gruneisen.values,
+        values = {"eos": self.eos, "strength": self.strength, **self.density.values,
+                  **self.gruneisen.values,
                   **self.elastic.values, **self.thermal.values}
         for group in (self.tillotson, self.johnson_cook, self.steinberg_guinan):
             if group is not None:
