@@ -117,8 +117,9 @@ BODY = Section(
 
 RESOLUTION = Section("resolution", "Particle lattice.", required=True, frozen=True, params=(
     length_param("dx", "Lattice spacing.", range=POSITIVE, required=True, example="0.01"),
-    Param("h_over_dx", "real", "Smoothing length over lattice spacing.",
-          default=1.5, range=POSITIVE),
+    Param("h_over_dx", "real", "Smoothing length over lattice spacing, in the kernel's own "
+          "convention (docs/kernels.md).", default_doc="the kernel's: cubic 2.0, quintic 1.1, "
+          "Wendland C2 2.0, C4 1.8, C6 2.2", range=POSITIVE, example="1.1"),
 ))
 
 DOMAIN = Section(

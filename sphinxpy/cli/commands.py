@@ -1,5 +1,5 @@
 """The ``sphinxpy`` command line: run, restart, check, info, plot, materials, write-deck,
-fragments.
+fragments, converge.
 
 User mistakes (a bad deck, a missing file, an output folder that would be
 overwritten, an unusable restart file) and output folders or files that cannot
@@ -239,8 +239,8 @@ def build_parser() -> argparse.ArgumentParser:
     info = sub.add_parser("info", help="versions, compiler, flags and OpenMP threads")
     info.set_defaults(func=cmd_info)
 
-    from sphinxpy.cli import fragments, materials, plot
-    for module in (plot, materials, fragments):
+    from sphinxpy.cli import converge, fragments, materials, plot
+    for module in (plot, materials, fragments, converge):
         module.add_parser(sub)
     return parser
 

@@ -14,7 +14,7 @@ from dataclasses import replace
 from sphinxpy.bodies.keywords import BODY, DOMAIN, RESOLUTION
 from sphinxpy.keywords import (  # noqa: F401  (re-exported)
     KINDS, NON_NEGATIVE, POSITIVE, Param, Range, Section, applies)
-from sphinxpy.io.keywords import OUTPUT, TRACER
+from sphinxpy.io.keywords import OUTPUT, TRACER, WATCHDOG
 from sphinxpy.materials.library import PRESETS
 from sphinxpy.physics import PACKAGES
 
@@ -65,7 +65,7 @@ def _assemble() -> dict:
     ordered = [_owned(s, "deck") for s in (TITLE, UNITS, GEOMETRY)]
     ordered += [_owned(s, p.name) for p in PACKAGES for s in p.sections]
     ordered += [_owned(RESOLUTION, "bodies"), _owned(DOMAIN, "bodies"),
-                _owned(OUTPUT, "output"), _material(), _owned(BODY, "bodies"),
+                _owned(OUTPUT, "output"), _owned(WATCHDOG, "output"), _material(), _owned(BODY, "bodies"),
                 _owned(TRACER, "output")]
     return {section.name: section for section in ordered}
 

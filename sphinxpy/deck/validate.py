@@ -27,6 +27,7 @@ from sphinxpy.deck.syntax import (  # noqa: F401  (DeckError re-exported)
     labels_of, read_text, section_of, split_pairs, statements, suggest)
 from sphinxpy.deck.schema import SECTIONS, applies
 from sphinxpy.keywords import CORE_INT
+from sphinxpy.physics.hydro import KERNEL_H_OVER_DX
 
 _LABEL = re.compile(r"[a-z_][a-z0-9_.+-]*")
 _NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
@@ -403,6 +404,9 @@ def _derive_defaults(singletons, filename):
         output["directory"] = Path(filename).stem.strip("<>") + "_run"
     if output["restart_every"] is None:
         output["restart_every"] = singletons["time"].values["stop"] / 4.0
+    resolution = singletons["resolution"].values
+    if resolution["h_over_dx"] is None:
+        resolution["h_over_dx"] = KERNEL_H_OVER_DX[singletons["hydro"].values["kernel"]]
 
 
 def _check_event_counts(singletons):
@@ -547,6 +551,11 @@ class Deck:
     def bodies(self):
         """list of Statement: the bodies, in deck order."""
         return self.blocks("body")
+
+    @property
+    def statements(self):
+        """tuple of Statement: every statement, in canonical order (to build variants)."""
+        return tuple(self._statements)
 
     def __eq__(self, other):
         if not isinstance(other, Deck):

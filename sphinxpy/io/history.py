@@ -4,7 +4,8 @@
 [us] and what limited it, the particle count, the wall-clock time since the run (or this
 restart of it) began [s], mass [g], momentum [g cm/us], kinetic, internal, package (e.g.
 the gravitational potential energy that a package declares as ``extra_energy``) and total
-energy [g cm^2/us^2], the relative drift of the total energy since t = 0, then the kinetic
+energy [g cm^2/us^2], the relative drift of the total energy since t = 0, the watchdog's
+latest warning (empty while the run is well; sphinxpy/run/watchdog.py), then the kinetic
 and internal energy of each material [g cm^2/us^2] (``kinetic_<label>``,
 ``internal_<label>``).
 
@@ -32,7 +33,8 @@ __all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "histo
            "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows"]
 
 HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "particles", "wall", "mass", "px", "py", "pz",
-                   "kinetic", "internal", "package", "total", "energy_drift")
+                   "kinetic", "internal", "package", "total", "energy_drift",
+                   "watchdog")
 _SUMS = ("mass", "px", "py", "pz", "kinetic", "internal", "package", "total")
 _TRACER_BASE = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
 _STRESS = tuple(f"sigma_{c}" for c in ("xx", "yy", "zz", "xy", "yz", "xz"))
@@ -79,10 +81,11 @@ def history_row(sim, t: float, values: dict, step: int, wall: float) -> list:
     sums = dict(zip(_SUMS, values["sums"]))
     ref = sim.reference["total"]
     drift = (sums["total"] - ref) / abs(ref) if ref else sums["total"]
+    note = sim.watchdog.note if getattr(sim, "watchdog", None) is not None else ""
     per_material = [f"{v:.15g}" for pair in zip(values["kinetic"], values["internal"])
                     for v in pair]
     return ([f"{t:.15g}", step, f"{st.dt:.6g}", sim.limiter, st.n, f"{wall:.3f}"]
-            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"] + per_material)
+            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}", note] + per_material)
 
 
 def find_tracers(deck, st) -> list[tuple[str, int]]:

@@ -1,9 +1,9 @@
-"""The deck's output sections: when files are written (``output``) and the gauges
-(``tracer``)."""
+"""The deck's output sections: when files are written (``output``), the gauges
+(``tracer``) and the checks that warn or stop a run (``watchdog``, sphinxpy/run/watchdog.py)."""
 
-from sphinxpy.keywords import POSITIVE, Param, Range, Section, vector_param
+from sphinxpy.keywords import NON_NEGATIVE, POSITIVE, Param, Range, Section, vector_param
 
-__all__ = ["OUTPUT", "TRACER"]
+__all__ = ["OUTPUT", "TRACER", "WATCHDOG"]
 
 OUTPUT = Section("output", "Output files.", params=(
     Param("directory", "string", "Output directory.",
@@ -42,4 +42,24 @@ TRACER = Section(
     example_label="gauge1", params=(
         vector_param("position", "Position of the tracer at t = 0.", "length",
                 required=True, example="0.0"),
+    ))
+
+WATCHDOG = Section(
+    "watchdog", "Checks of the state between calls of the core: a total energy that drifts, "
+    "a density beyond a material's plausible range, a negative internal energy or a pressure "
+    "outside the EOS's range warn or stop the run with a diagnostic and a checkpoint.",
+    params=(
+        Param("energy_warn", "real", "Relative change of the total energy since t = 0 beyond "
+              "which the run warns (log and history.csv).", default=1e-2, range=POSITIVE),
+        Param("energy_stop", "real", "Relative change of the total energy since t = 0 beyond "
+              "which the run stops, naming where the energy grew.", default=0.1,
+              range=POSITIVE),
+        Param("density_max", "real", "Largest plausible density, in units of a material's "
+              "reference density (its EOS rho0, else the largest density its bodies start "
+              "with).", default=20.0, range=Range(lo=1.0)),
+        Param("energy_floor", "real", "Most negative specific internal energy tolerated, in "
+              "units of the run's largest c^2 or |v|^2 at t = 0.", default=1e-6,
+              range=NON_NEGATIVE),
+        Param("checks", "bool", "Whether the density, negative-energy and EOS-range checks "
+              "stop the run (the energy checks always apply).", default=True),
     ))

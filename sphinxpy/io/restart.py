@@ -505,7 +505,7 @@ def _read_open(f, path: Path, name: str) -> RestartData:
 
     deck = f["deck"]
     data = RestartData(
-        deck_text=deck.asstr()[()], deck_path=_text(deck.attrs.get("path")) or "",
+        deck_text=_pre_kernel_deck(deck.asstr()[()]), deck_path=_text(deck.attrs.get("path")) or "",
         time=float(f.attrs["time"]), step=int(f.attrs["step"]), dt=float(f.attrs["dt"]),
         ndim=int(f.attrs["ndim"]), arrays=arrays, materials=materials,
         reference=reference, rng_state=rng_state,
@@ -519,6 +519,17 @@ def _read_open(f, path: Path, name: str) -> RestartData:
         read["deck"] = data.deck_text
         integrity.verify(f, name, read, RestartDamaged)
     return data
+
+
+def _pre_kernel_deck(text: str) -> str:
+    """A stored canonical deck written before the ``hydro kernel`` keyword existed ran with
+    the cubic spline: say so on its hydro line, so that the restart continues it (the default
+    kernel has since changed; docs/numerics-changes.md)."""
+    lines = text.split("\n")
+    for k, line in enumerate(lines):
+        if line.startswith("hydro ") and " kernel = " not in line:
+            lines[k] = line + "  kernel = cubic"
+    return "\n".join(lines)
 
 
 # ---------------------------------------------------------------- restoring

@@ -24,6 +24,14 @@ KERNELS = {
     "wendland-c4": 3,    # Wendland C4, support 2h
     "wendland-c6": 4,    # Wendland C6, support 2h
 }
+#: The deck's default kernel, and each kernel's default h/dx (resolution h_over_dx), chosen
+#: from measured error against cost (docs/accuracy.md): the quintic at h = 1.1 dx converges at
+#: first order on every shock tube with the smallest errors per unit of cost; the cubic needs
+#: h = 2 dx to converge (at the traditional 1.5 dx its lattice gradient is 1.2% off in 1D and
+#: Sod converges at order 0.5); the Wendland kernels need larger h for the same lattice error.
+DEFAULT_KERNEL = "quintic"
+KERNEL_H_OVER_DX = {"cubic": 2.0, "quintic": 1.1, "wendland-c2": 2.0, "wendland-c4": 1.8,
+                    "wendland-c6": 2.2}
 
 TIME = Section("time", "Time stepping.", required=True, params=(
     Param("stop", "real", "End time of the run.", dimension="time", range=POSITIVE,
@@ -47,7 +55,9 @@ HYDRO = Section("hydro", "SPH hydrodynamics options.", params=(
     Param("kernel", "choice", "Smoothing kernel of every pair sum: cubic B-spline (support "
           "2h), quintic B-spline (support 3h), Wendland C2, C4, C6 (support 2h). Each keeps "
           "its own h convention, so h_over_dx does not carry over between kernels "
-          "(docs/kernels.md).", default="cubic", choices=tuple(KERNELS)),
+          "(docs/kernels.md); the default h_over_dx is the kernel's (cubic 2.0, quintic 1.1, "
+          "Wendland C2 2.0, C4 1.8, C6 2.2; docs/accuracy.md).", default=DEFAULT_KERNEL,
+          choices=tuple(KERNELS)),
 ))
 
 
@@ -163,4 +173,4 @@ PACKAGE = Package(
     scratch_bytes=lambda ndim, controls: 8 * 25,   # packed pair-loop copies and half kicks
 )
 
-__all__ = ["PACKAGE", "TIME", "HYDRO", "KERNELS"]
+__all__ = ["PACKAGE", "TIME", "HYDRO", "KERNELS", "DEFAULT_KERNEL", "KERNEL_H_OVER_DX"]

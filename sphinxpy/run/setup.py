@@ -1,6 +1,17 @@
 """The initial state of a run: the particles of every body with their mass, smoothing
 length, velocity and internal energy, ids in deck order, and the arrays of the packages the
-deck needs."""
+deck needs.
+
+A body starts with exactly its deck density and pressure whatever the density mode.  With
+the continuity equation (eq. 1) the density is the deck's by construction.  With summation
+density (eq. 7) the density is what the kernel sums, and on a lattice an interior particle's
+sum is (1 + eps) times rho V / dx^d, where eps is the kernel's lattice error at the run's h/dx
+(docs/kernels.md; +4.1e-3 for the cubic at h = 1.5 dx in 1D).  The masses of each body are
+therefore m = rho V / (1 + eps_b), with 1 + eps_b the body's own interior sum over rho: the
+interior then sums to the deck's density to round-off, and its pressure (from the energy at
+that density) is the deck's.  The body's total mass is rho V / (1 + eps_b).  The particles
+within a kernel's reach of a free surface or of another body still see the missing or other
+neighbours (that is what summation density is); see docs/accuracy.md."""
 
 from __future__ import annotations
 
@@ -14,7 +25,7 @@ from sphinxpy.materials import MaterialTable
 from sphinxpy.physics import active_packages
 from sphinxpy.state import ParticleState
 
-__all__ = ["density_notes", "energy_for_pressure", "initial_state"]
+__all__ = ["density_notes", "energy_for_pressure", "initial_state", "lattice_density_ratio"]
 
 
 def energy_for_pressure(mats: MaterialTable, mat, rho, p_target, e_guess=None):
@@ -74,11 +85,33 @@ def density_notes(deck, mats: MaterialTable) -> list[str]:
     return notes
 
 
+def lattice_density_ratio(deck, st: ParticleState, part: slice, lattice: str) -> float:
+    """1 + eps: the summation density of an interior particle of one body's lattice over the
+    body's density rho = m/V, from the body's own particles.
+
+    On a cubic or hexagonal lattice the interior particles all sum the same and the others
+    less (every kernel is non-negative), so the largest sum is the interior one; on a packed
+    lattice the sums scatter, and the median of the better-filled half stands for it.  A body
+    too small to have an interior (its largest sum more than 2% from the infinite cubic
+    lattice's, sphinxpy.kernels.lattice_errors) takes the lattice's value.
+    """
+    from sphinxpy.kernels import lattice_errors
+    hydro, eta = deck.section("hydro"), deck.section("resolution")["h_over_dx"]
+    ratio = probes.summation_density(deck.ndim, st.x[part], st.h[part], st.m[part],
+                                     hydro["kernel"]) / st.rho[part]
+    lattice_value = 1.0 + lattice_errors(hydro["kernel"], deck.ndim, eta).density
+    if lattice == "packed":
+        return float(np.median(ratio[ratio >= np.median(ratio)]))
+    interior = float(ratio.max())
+    return interior if abs(interior / lattice_value - 1.0) < 0.02 else lattice_value
+
+
 def initial_state(deck, mats: MaterialTable) -> ParticleState:
     """Particles of every body, with id, mass, h, velocity and internal energy set.
 
     The arrays of an optional package (e.g. the deviatoric stress of strength) are
-    allocated only when the deck needs the package.
+    allocated only when the deck needs the package.  With summation density the masses
+    are those of consistent densities (module docstring, :func:`lattice_density_ratio`).
     """
     ndim, eta = deck.ndim, deck.section("resolution")["h_over_dx"]
     for note in density_notes(deck, mats):
@@ -100,6 +133,8 @@ def initial_state(deck, mats: MaterialTable) -> ParticleState:
         st.h[sl] = eta * bp.volume ** (1.0 / ndim)
         st.mat[sl] = mats.index(body["material"])
         st.body[sl] = ibody
+        if deck.section("hydro")["density"] == "summation":
+            st.m[sl] /= lattice_density_ratio(deck, st, sl, body["lattice"])
         if body["energy"] is not None:
             st.e[sl] = body["energy"]
         elif body["temperature"] is not None:

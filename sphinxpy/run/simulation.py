@@ -18,8 +18,9 @@ or one file write; Python never loops over particles):
    has reached are written, so a restart continues with nothing missing.
 5. a bad state (NaN/Inf, rho <= 0) or a collapsed time step stops the run
    with :class:`RunFailure`, after writing the last state, a checkpoint and a
-   diagnostic; SIGINT/SIGTERM or a STOP file stop it with a checkpoint
-   (:class:`RunInterrupted`); a file that cannot be written stops it with
+   diagnostic; so does the watchdog (:mod:`sphinxpy.run.watchdog`, checked after
+   every call of the core), which also warns; SIGINT/SIGTERM or a STOP file stop
+   it with a checkpoint (:class:`RunInterrupted`); a file that cannot be written stops it with
    :class:`OutputError`, keeping the last good checkpoint.
 6. ``summary.txt``: steps, wall time, energy error, time-step limiters, files.
 """
@@ -42,6 +43,7 @@ from sphinxpy.run.outputs import output_fields, output_units
 from sphinxpy.run.records import Records
 from sphinxpy.run.setup import initial_state
 from sphinxpy.run.summary import RunStats
+from sphinxpy.run.watchdog import Watchdog
 
 __all__ = ["Simulation", "event_times"]
 
@@ -79,9 +81,11 @@ class Simulation:
         self.limiter = "none"
         self.reference = None
         self.stats = RunStats()
+        self.watchdog = None
         self._checkpointed = None       # the restart file of the last checkpoint
         self._chunk = 10          # steps per core call; adapted to ~0.5 s of wall time
-        #: Shows a note to the user (a STOP file removed, an earlier checkpoint used).
+        #: Shows a note to the user (a STOP file removed, an earlier checkpoint used, a
+        #: watchdog warning).
         self.notify = lambda text: print(f"sphinxpy: {text}", file=sys.stderr)
 
     def start(self) -> None:
@@ -91,6 +95,7 @@ class Simulation:
         if dt0 is not None:
             self.state.dt = min(self.state.dt, dt0)
         self.reference = diagnostics(self.state, self.controls)
+        self.watchdog = Watchdog(self)
 
     def advance_to(self, t_end: float, report=None, should_stop=None, records=None,
                    live=None) -> None:
@@ -100,7 +105,8 @@ class Simulation:
         whose times the steps passed, ``live`` refreshes the run-time picture when its step
         has come and ``report(self)`` shows progress; then, unless ``t_end`` is reached,
         ``should_stop()`` may return a reason to stop early (:class:`RunInterrupted`).
-        Raises :class:`RunFailure` on a bad state or a collapsed time step.
+        Raises :class:`RunFailure` on a bad state or a collapsed time step, and
+        :class:`~sphinxpy.run.watchdog.WatchdogStop` (a RunFailure) when the watchdog stops it.
         """
         max_steps = self.deck.section("time")["max_steps"]
         st = self.state
@@ -123,6 +129,9 @@ class Simulation:
             self.stats.add(res, wall)
             if res.status in ("bad state", "time step collapse"):
                 raise RunFailure(self.failure_report(res))
+            if self.watchdog is None:          # a restored run: references of its t = 0
+                self.watchdog = Watchdog(self)
+            self.watchdog.check(self, self.notify)
             if records is not None:
                 records.record(before, self)
             if live is not None and live.due(st.step):

@@ -1,71 +1,75 @@
-"""Sod shock tube against the exact Riemann solution (gamma = 1.4, t = 0.2)."""
+"""Sod's shock tube (decks/sod.deck, gamma = 1.4, t = 0.2) against the exact Riemann solution,
+with the default settings (issue 12, point 3): L1(rho) over the wave fan converges at an observed
+order of at least 0.9 from 400 to 1600 particles per cm of the left state, the star pressure and
+velocity on the plateaus are within 0.5% at 1600, and mass, momentum and energy are conserved."""
 
 import numpy as np
 import pytest
 
-from sphinxpy.analysis.riemann import exact_riemann
-from sphinxpy.run import diagnostics
+from sphinxpy.analysis.convergence import measure, variant_deck
+from sphinxpy.analysis.known_answers import RiemannAnswer
+from sphinxpy.deck import parse_deck_text, read_deck
+from sphinxpy.run import Simulation, diagnostics
 
-from helpers import simulate, sod_deck
+from helpers import DECKS, simulate
 
-T_END = 0.2
-LEFT, RIGHT = (1.0, 0.0, 1.0), (0.125, 0.0, 0.1)
+RESOLUTIONS = (400, 800, 1600)
+SOD = read_deck(DECKS / "sod.deck")
 
 
-def l1_density_error(sim):
-    """Volume-weighted L1 density error over -0.5 < x < 0.5 (away from the free ends)."""
-    st = sim.state
-    x = st.x[:, 0]
-    inside = np.abs(x) < 0.5
-    exact = exact_riemann(x[inside], T_END, LEFT, RIGHT, gamma=1.4)["rho"]
-    vol = st.m[inside] / st.rho[inside]
-    return float(np.sum(vol * np.abs(st.rho[inside] - exact)) / np.sum(vol))
+def answer():
+    return RiemannAnswer((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4, 0.0, 0.2, (-1.0, 1.0))
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return {dx: simulate(sod_deck(dx), T_END) for dx in (0.0025, 0.00125)}
+    return {n: measure(variant_deck(SOD, n)) for n in RESOLUTIONS}
 
 
-def test_density_error_and_convergence(runs):
-    """L1 <= 0.01 with 450 particles, and falling when the spacing is halved."""
-    coarse, fine = (l1_density_error(runs[dx]) for dx in (0.0025, 0.00125))
-    order = np.log2(coarse / fine)
-    print(f"Sod L1(rho): {runs[0.0025].state.n} particles {coarse:.5f}, "
-          f"{runs[0.00125].state.n} particles {fine:.5f}, observed order {order:.2f}")
-    assert coarse <= 0.01, f"L1 density error {coarse:.4f} > 0.01 (450 particles)"
-    assert fine < coarse, f"error does not fall on refinement: {coarse:.5f} -> {fine:.5f}"
-    assert order > 0.3, f"observed order {order:.2f} < 0.3"
+def test_density_converges_at_first_order(runs):
+    """L1(rho) falls at an observed order >= 0.9 on each doubling, 400 -> 800 -> 1600."""
+    errors = [runs[n].errors["L1(rho)"] for n in RESOLUTIONS]
+    orders = np.log(np.array(errors[:-1]) / errors[1:]) / np.log(2.0)
+    print(f"Sod L1(rho): {', '.join(f'{e:.3e}' for e in errors)}; orders "
+          f"{', '.join(f'{o:.2f}' for o in orders)}")
+    assert errors[0] < 6e-3, f"L1(rho) {errors[0]:.3e} at 400 particles/cm > 6e-3"
+    assert np.all(orders >= 0.9), f"observed orders {orders} below 0.9"
 
 
-def test_star_state(runs):
-    """Velocity and pressure on the plateau between rarefaction and shock: u* = 0.9275, p* = 0.3031."""
-    st = runs[0.00125].state
-    plateau = (st.x[:, 0] > 0.02) & (st.x[:, 0] < 0.12)       # contact at 0.185, tail at -0.014
-    u, p = st.v[plateau, 0].mean(), st.p[plateau].mean()
-    assert abs(u - 0.92745) < 0.01 * 0.92745, f"u* = {u:.4f}, exact 0.92745 (tolerance 1%)"
-    assert abs(p - 0.30313) < 0.01 * 0.30313, f"p* = {p:.4f}, exact 0.30313 (tolerance 1%)"
+def test_star_state_within_half_a_percent(runs):
+    """p* = 0.30313 and u* = 0.92745 on the plateaus at 1600 particles per cm, within 0.5%."""
+    errors = runs[1600].errors
+    print(f"Sod at 1600/cm: p* {errors['p*']:+.2e}, u* {errors['u*']:+.2e}")
+    for key in ("p*", "u*"):
+        assert abs(errors[key]) < 5e-3, f"{key} off by {errors[key]:+.2e} (tolerance 0.5%)"
 
 
-def test_conservation(runs):
-    """Mass exact, momentum to round-off, total energy to 1e-3 relative."""
-    for dx, sim in runs.items():
-        d = diagnostics(sim.state)
-        scale = float(np.sum(sim.state.m * np.abs(sim.state.v[:, 0])))
-        assert abs(d["px"]) < 1e-13 * scale, f"dx={dx}: momentum {d['px']:.3e} (scale {scale:.3e})"
-        drift = abs(d["total"] - sim.reference["total"]) / sim.reference["total"]
-        print(f"dx={dx}: energy drift {drift:.2e}")
-        assert drift < 1e-3, f"dx={dx}: total energy drift {drift:.2e} > 1e-3"
-        assert d["mass"] == pytest.approx(1.125, rel=1e-12)
+def test_conservation():
+    """Mass exact, momentum to round-off, total energy to 1e-3 relative (400 particles/cm)."""
+    sim = Simulation(variant_deck(SOD, 400))
+    mass = sim.state.m.sum()
+    sim.start()
+    sim.advance_to(0.2)
+    d = diagnostics(sim.state)
+    scale = float(np.sum(sim.state.m * np.abs(sim.state.v[:, 0])))
+    assert abs(d["px"]) < 1e-13 * scale, f"momentum {d['px']:.3e} (scale {scale:.3e})"
+    drift = abs(d["total"] - sim.reference["total"]) / sim.reference["total"]
+    print(f"energy drift {drift:.2e}")
+    assert drift < 1e-3, f"total energy drift {drift:.2e} > 1e-3"
+    assert d["mass"] == mass
 
 
 @pytest.mark.parametrize("density,smoothing,tolerance", [
-    ("continuity", "density", 0.015), ("continuity", "rate", 0.015), ("summation", "rate", 0.015),
-    # A fixed h cannot follow the rarefaction (h/dx falls below 1 there): looser bound.
-    ("summation", "fixed", 0.05)])
+    # measured at 400/cm: 0.0133, 0.0130, 0.0048, 0.0521
+    ("continuity", "density", 0.015), ("continuity", "rate", 0.015), ("summation", "rate", 0.006),
+    # A fixed h cannot follow the rarefaction (h/dx falls from 1.1 to ~0.5 there): looser bound.
+    ("summation", "fixed", 0.06)])
 def test_other_density_and_smoothing_modes(density, smoothing, tolerance):
-    """Continuity density (eq. 1), dh/dt = (h/d) div v and fixed h also solve Sod."""
-    sim = simulate(sod_deck(0.0025, density, smoothing), T_END)
-    err = l1_density_error(sim)
+    """Continuity density (eq. 1), dh/dt = (h/d) div v and fixed h also solve Sod (400/cm, the
+    default kernel and h/dx)."""
+    text = (DECKS / "sod.deck").read_text().replace(
+        "density = summation  smoothing = density", f"density = {density}  smoothing = {smoothing}")
+    sim = simulate(parse_deck_text(text, filename="sod-modes.deck"), 0.2)
+    err = answer().errors(sim)["L1(rho)"]
     print(f"{density}/{smoothing}: L1(rho) = {err:.5f}")
     assert err <= tolerance, f"{density}/{smoothing}: L1 density error {err:.4f} > {tolerance}"
