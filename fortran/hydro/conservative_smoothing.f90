@@ -42,7 +42,7 @@
 !! W is the run's kernel of a pair (pair_kernel).
 !! Units: those of the fields (cm/us, cm^2/us^2, Mbar); C_ij [g].
 module sph_smoothing
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns, ghost_int_columns
  implicit none
@@ -95,7 +95,7 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(gl, n, hot, [k_x], [k_v])
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,dx,r2,hij,w,gw,di) &
   !$omp shared(dinv, g, h, hot, kc, m, mat, mate, n, nstart, rho, x)
   do i = 1, n
@@ -118,7 +118,7 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(gl, n, hot, [k_x], [k_v])      ! the ghosts' 1/D are their sources'
-  !$omp parallel do default(none) schedule(static) private(j,k,cij,dvi,dei,heat,dsi,vij) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) private(j,k,cij,dvi,dei,heat,dsi,vij) if(n >= min_parallel) &
   !$omp shared(alpha, dinv, e, en, g, hot, m, n, nstart, s, sn, stress, v, vn) &
   !$omp shared(se)
   do i = 1, n

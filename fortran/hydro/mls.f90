@@ -30,7 +30,7 @@
 !! The lower order's moment matrix is the leading block of the higher one's,
 !! so no second sum is needed.  The order each particle got is returned.
 module sph_mls
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use sph_kinematics, only: velocity_rates
  use bnd_ghosts, only: ghost_list, ghost_columns
@@ -202,7 +202,7 @@ contains
   hot(7,1:n) = h
   hot(8,1:n) = m
   call ghost_columns(gl, n, hot, [1], [4])
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum) &
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, kc, m, mb, n, ndim, ng, nneigh) &
   !$omp shared(nstart, order, rates, rho, summation, used, v, x)
@@ -281,7 +281,7 @@ contains
   integer(i8) :: k
   integer :: i, j
 
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) private(j,k,dx,r2,hij,w,gw,p,c) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) private(j,k,dx,r2,hij,w,gw,p,c) &
   !$omp shared(coef, gphisum, h, kc, mb, n, ndim, nstart, phisum, x)
   do i = 1, n
    w = self_w(kc, h(i))

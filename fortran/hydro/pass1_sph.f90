@@ -23,7 +23,7 @@
 !!    fields also at free surfaces.  Without it (nb = 1) no matrix is formed.
 !! W_ij and grad_i W_ij are the run's kernel of a pair (pair_kernel), at h_ij = (h_i + h_j)/2.
 module sph_kinematics
- use sph_kinds, only: dp, i8, min_parallel
+ use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use sph_renormalise, only: correction_matrix, apply_correction
  use bnd_ghosts, only: ghost_list, ghost_columns
@@ -77,7 +77,7 @@ contains
   enddo
   !$omp end parallel do
   call ghost_columns(ghosts, n, hot, [k_x], [k_v])
-  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,a,nn,mj,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r2,hij,w,wsum,rhoi) &
   !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, kc, m, n, ndim, nneigh, nstart) &
   !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x)

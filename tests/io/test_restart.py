@@ -429,16 +429,19 @@ V1 = Path(__file__).resolve().parents[1] / "data"
 
 #: Largest relative difference of a continued version-1 run from an uninterrupted one: 0 (bit
 #: for bit) unless the numerics of the file's deck changed since it was written
-#: (docs/numerics-changes.md: the Sod deck's summation density, change 1).
-V1_TOLERANCE = {"restart_v1_sod.h5": 1e-12, "restart_v1_flyer_jc.h5": 0.0}
+#: (docs/numerics-changes.md): the Sod deck's summation density (one pair kernel) moved by
+#: round-off; the moving flyer's neighbour list is rebuilt at other steps since the
+#: common-displacement skin criterion, so its list reference (x0, h0) differs and the
+#: physical fields agree to round-off.
+V1_TOLERANCE = {"restart_v1_sod.h5": 1e-12, "restart_v1_flyer_jc.h5": 1e-12}
 
 
 @pytest.mark.parametrize("name", sorted(V1_TOLERANCE))
-def test_version_1_files_continue_bitwise(name):
+def test_version_1_files_continue(name):
     """A file written by sphinxpy 0.1.0 before the refactor (format 1: no ids, EOS table only)
     is read, and the run continued from it equals an uninterrupted run of the same deck to
-    the stop time (which also stopped at the checkpoint's time), bit for bit where the deck's
-    numerics are those the file was written with (V1_TOLERANCE)."""
+    the stop time (which also stopped at the checkpoint's time), to V1_TOLERANCE of each
+    field's size (the flyer's list reference x0, h0 aside)."""
     data = read_restart(V1 / name)
     assert data.format_version == 1
     assert np.array_equal(data.arrays["id"], np.arange(data.n_particles))
@@ -455,6 +458,6 @@ def test_version_1_files_continue_bitwise(name):
         got = getattr(continued.state, key)
         if tol == 0.0 or arr.dtype.kind != "f":
             assert np.array_equal(arr, got), f"{name}: {key} differs"
-        else:
+        elif not (name == "restart_v1_flyer_jc.h5" and key in ("x0", "h0")):
             err = np.abs(got - arr).max() / max(np.abs(arr).max(), 1e-300)
             assert err <= tol, f"{name}: {key} differs by {err:.2e} (tolerance {tol:.0e})"
