@@ -26,8 +26,35 @@ from sphinxpy.deck.validate import Deck, Statement
 from sphinxpy.errors import SetupError
 from sphinxpy.kernels import constants
 
-__all__ = ["Measurement", "variant_deck", "measure", "study", "observed_orders", "table",
-           "write_csv", "plot"]
+__all__ = ["Measurement", "TORO", "toro_deck", "variant_deck", "measure", "study",
+           "observed_orders", "table", "write_csv", "plot"]
+
+#: Toro's shock tubes 1-5 (Toro 2009, Riemann Solvers and Numerical Methods for Fluid
+#: Dynamics, 3rd ed., table 4.1; gamma = 1.4, contact at x = 0): left and right (rho [g/cm^3],
+#: u [cm/us], p [Mbar]), stop time [us], and the tube's ends [cm], far enough that their
+#: rarefactions stay out of the compared window (RiemannAnswer checks it).
+TORO = {
+    1: ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.25, (-1.0, 1.0)),
+    2: ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.15, (-1.0, 1.0)),
+    3: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.012, (-2.0, 1.0)),
+    4: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.035, (-1.0, 2.0)),
+    5: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.035, (-2.0, 1.0)),
+}
+
+
+def toro_deck(test: int, resolution: float) -> Deck:
+    """Toro's test (1-5) at ``resolution`` particles per cm of the left state, equal-mass
+    particles (the right body's spacing scaled by the density ratio), the default settings."""
+    (rl, ul, pl), (rr, ur, pr), stop, (a, b) = TORO[test]
+    dx = 1.0 / resolution
+    return parse_deck_text(f"""title Toro test {test}
+geometry 1d
+time stop = {stop}
+resolution dx = {dx!r}
+material gas  eos = ideal-gas  gamma = 1.4
+body box  material = gas  lower = {a}  upper = 0  density = {rl}  pressure = {pl}  velocity = {ul}
+body box  material = gas  lower = 0  upper = {b}  density = {rr}  pressure = {pr}  velocity = {ur}  dx = {dx * rl / rr!r}
+""", filename=f"toro{test}.deck")
 
 
 @dataclass(frozen=True)
@@ -83,11 +110,7 @@ def measure(deck, answer=None) -> Measurement:
     answer = answer or known_answer(deck, sim.materials)
     wall, cpu = wallclock.perf_counter(), wallclock.process_time()
     sim.start()
-    sample = getattr(answer, "sample", None)
-    if sample is None:
-        sim.advance_to(deck.section("time")["stop"])
-    else:
-        sample(sim)
+    sim.advance_to(deck.section("time")["stop"])
     wall, cpu = wallclock.perf_counter() - wall, wallclock.process_time() - cpu
     hydro, res = deck.section("hydro"), deck.section("resolution")
     support = constants(hydro["kernel"], deck.ndim).support

@@ -18,9 +18,9 @@ def add_parser(sub) -> None:
     """Register the ``converge`` subcommand on the subparsers ``sub`` of the command line."""
     from sphinxpy.kernels import KERNELS
     from sphinxpy.physics.method import METHODS
-    helptext = ("run a deck with a known answer (shock tube, flyer-plate Hugoniot, elastic wave, "
-                "Swegle growth) at several resolutions, methods and kernels; table and picture "
-                "of the error against wall time with the observed orders")
+    helptext = ("run a deck with a known answer (ideal-gas shock tube: exact Riemann solution; "
+                "1D plate impact: Hugoniot state) at several resolutions, methods and kernels; "
+                "table and picture of the error against wall time with the observed orders")
     p = sub.add_parser("converge", help=helptext, description=helptext)
     p.add_argument("deck", help="input deck file")
     p.add_argument("--resolutions", type=float, nargs="+", required=True, metavar="N",

@@ -58,7 +58,9 @@ WATCHDOG = Section(
               "reference density (its EOS rho0, else the largest density its bodies start "
               "with).", default=20.0, range=Range(lo=1.0)),
         Param("energy_floor", "real", "Most negative specific internal energy tolerated, in "
-              "units of the run's largest c^2 or |v|^2 at t = 0.", default=1e-6,
+              "units of the run's largest c^2 or |v|^2 at t = 0 (a body started in tension at e = 0 "
+              "releases its stored elastic energy to e < 0 of order P^2/(2 K rho): some 1e-4 "
+              "of c^2).", default=1e-2,
               range=NON_NEGATIVE),
         Param("checks", "bool", "Whether the density, negative-energy and EOS-range checks "
               "stop the run (the energy checks always apply).", default=True),

@@ -5,14 +5,20 @@ After every call of the core (some hundred steps, about half a second) the run's
 checked, vectorised over the particles:
 
 * the total energy (kinetic + internal + the packages', as in history.csv) against its value
-  at t = 0, relative to the energy scale max(|E_0|, K_0 + |U_0|) (M c^2 for a run that starts
-  with none, c the largest speed of sound or particle speed): beyond ``energy_warn`` the run
+  at t = 0, relative to the energy scale max(|E_0|, K_0 + |U_0|, sum m |P|/rho) (the last is
+  the work the initial pressures can do: a body at rest in tension at e = 0 holds energy that
+  e does not count; M c^2 for a run that starts with none of these, c the largest speed of
+  sound or particle speed): beyond ``energy_warn`` the run
   warns once per decade of growth (the log and the ``watchdog`` column of history.csv), beyond
   ``energy_stop`` it stops;
 * the density against a material's plausible range: above ``density_max`` times its reference
   density (the EOS's rho0, else the largest density its bodies started with);
 * the specific internal energy: below -``energy_floor`` times the run's specific energy scale
-  (the largest c^2 or |v|^2 at t = 0), i.e. negative beyond round-off;
+  (the largest c^2 or |v|^2 at t = 0).  Not zero: e is measured from the EOS's reference, and
+  a body that starts in tension or compression at e = 0 holds elastic energy that a release
+  turns into e < 0 (of order P^2/(2 K rho), ~1e-4 c^2 at 1% strain); the default 1e-2 lies far
+  above that and far below the debris energies the check is for (-0.3 c^2 in issue 12's disc
+  impact);
 * the pressure and density against the EOS's range: the Mie-Grueneisen EOS holds between
   P = -rho0 c0^2 (its linear tension branch at rho = 0) and its Hugoniot cap
   s eta = 0.9 (eta = 1 - rho0/rho, beyond which fortran/eos/eos_gruneisen.f90 extrapolates);
@@ -64,8 +70,11 @@ class Watchdog:
         self.e0 = ref["total"]
         self.e_scale = max(float(np.max(st.cs ** 2)), float(np.max(np.sum(st.v ** 2, axis=1))),
                            1e-300)
-        # a run that starts with no energy at all is measured against its mass times c^2
-        self.scale = max(abs(ref["total"]), ref["kinetic"] + abs(ref["internal"])) or \
+        # the energies of t = 0 and the work its pressures can do (a bar at rest in tension at
+        # e = 0 holds energy that e does not count); a run with none of these is measured
+        # against its mass times c^2
+        work = float(np.sum(st.m * np.abs(st.p) / st.rho))
+        self.scale = max(abs(ref["total"]), ref["kinetic"] + abs(ref["internal"]), work) or \
             float(st.m.sum()) * self.e_scale
         self.names = mats.names
         nmat = len(mats.names)

@@ -12,37 +12,14 @@ few minutes.
 import numpy as np
 import pytest
 
-from sphinxpy.analysis.convergence import measure
-from sphinxpy.deck import parse_deck_text
+from sphinxpy.analysis.convergence import TORO, measure, toro_deck
 
-#: (left (rho, u, p), right, stop time, tube ends)
-TORO = {
-    1: ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.25, (-1.0, 1.0)),
-    2: ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.15, (-1.0, 1.0)),
-    3: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.012, (-2.0, 1.0)),
-    4: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.035, (-1.0, 2.0)),
-    5: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.035, (-2.0, 1.0)),
-}
 RESOLUTIONS = (400, 1600)
-
-
-def tube_deck(test, n):
-    """Toro's test at n particles per cm of the left state, equal-mass particles, defaults."""
-    (rl, ul, pl), (rr, ur, pr), stop, (a, b) = TORO[test]
-    dx = 1.0 / n
-    return parse_deck_text(f"""
-geometry 1d
-time stop = {stop}
-resolution dx = {dx}
-material gas  eos = ideal-gas  gamma = 1.4
-body box  material = gas  lower = {a}  upper = 0  density = {rl}  pressure = {pl}  velocity = {ul}
-body box  material = gas  lower = 0  upper = {b}  density = {rr}  pressure = {pr}  velocity = {ur}  dx = {dx * rl / rr}
-""", filename=f"toro{test}.deck")
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return {(t, n): measure(tube_deck(t, n)) for t in TORO for n in RESOLUTIONS}
+    return {(t, n): measure(toro_deck(t, n)) for t in TORO for n in RESOLUTIONS}
 
 
 @pytest.mark.slow
