@@ -131,6 +131,7 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat,
  use sph_kinematics, only: kinematics
  use bnd_ghosts, only: ghost_list
  use pair_kernel, only: pair_kernel_t, kernel_choice
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ndim, renormalise, kern
  !f2py integer optional, intent(in) :: kern = 0
@@ -143,6 +144,7 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat,
  double precision, allocatable :: rhow(:), drhodt(:), divv(:), curlv(:), bone(:,:,:)
  integer :: i
  type(ghost_list) :: no_ghosts
+ type(pair_rule) :: no_cuts
  type(pair_kernel_t) :: kc
  kc = kernel_choice(kern, ndim)
  allocate(nstart(n+1), counts(n), drhodt(n), divv(n), curlv(n))
@@ -150,11 +152,11 @@ subroutine velocity_gradient(n, ndim, renormalise, x, v, h, m, rho, gradv, bmat,
  rhow = rho
  if (renormalise /= 0) then
   call kinematics(kc, n, ndim, n, n, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
-                  curlv, counts, gradv, bmat)
+                  curlv, counts, gradv, bmat, no_cuts)
  else
   allocate(bone(3,3,1))
   call kinematics(kc, n, ndim, n, 1, x, v, h, m, nstart, nlist, no_ghosts, .false., rhow, drhodt, divv, &
-                  curlv, counts, gradv, bone)
+                  curlv, counts, gradv, bone, no_cuts)
   bmat = 0d0
   do i = 1, 3
    bmat(i,i,:) = 1d0
@@ -171,6 +173,7 @@ subroutine summation_density(n, ndim, kern, x, h, m, rho)
  use sph_kinematics, only: kinematics
  use bnd_ghosts, only: ghost_list
  use pair_kernel, only: pair_kernel_t, kernel_choice
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ndim, kern
  double precision, intent(in) :: x(3,n), h(n), m(n)   ! cm, cm, g
@@ -181,13 +184,14 @@ subroutine summation_density(n, ndim, kern, x, h, m, rho)
  integer, allocatable :: nlist(:), counts(:)
  double precision, allocatable :: v(:,:), drhodt(:), divv(:), curlv(:), gradv(:,:,:), bmat(:,:,:)
  type(ghost_list) :: no_ghosts
+ type(pair_rule) :: no_cuts
  type(pair_kernel_t) :: kc
  kc = kernel_choice(kern, ndim)
  allocate(nstart(n+1), counts(n), v(3,n), drhodt(n), divv(n), curlv(n), gradv(3,3,1), bmat(3,3,1))
  v = 0d0
  call build_neighbours(n, ndim, x, h, 0.5d0*kc%support, nstart, nlist, counts)
  call kinematics(kc, n, ndim, 1, 1, x, v, h, m, nstart, nlist, no_ghosts, .true., rho, drhodt, &
-                 divv, curlv, counts, gradv, bmat)
+                 divv, curlv, counts, gradv, bmat, no_cuts)
 end subroutine summation_density
 
 !> MLS velocity gradient dv^a/dx^b [1/us], partition-of-unity sums and basis order used (eqs. 24-29).
@@ -199,6 +203,7 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used, k
  use sph_mls, only: mls_kinematics, mls_shape_sums, basis_size
  use bnd_ghosts, only: ghost_list
  use pair_kernel, only: pair_kernel_t, kernel_choice
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ndim, order, kern
  !f2py integer optional, intent(in) :: kern = 0
@@ -211,6 +216,7 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used, k
  integer, allocatable :: nlist(:), counts(:), flag(:)
  double precision, allocatable :: rho(:), mass(:), drhodt(:), divv(:), curlv(:), coef(:,:,:)
  integer :: mb
+ type(pair_rule) :: no_cuts
  type(ghost_list) :: no_ghosts
  type(pair_kernel_t) :: kc
  kc = kernel_choice(kern, ndim)
@@ -222,7 +228,7 @@ subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used, k
  allocate(flag(n))
  flag = 1
  call mls_kinematics(kc, n, ndim, order, mb, n, x, v, h, mass, nstart, nlist, no_ghosts, flag, .false., .true., rho, drhodt, &
-                     divv, curlv, counts, gradv, coef, used)
+                     divv, curlv, counts, gradv, coef, used, no_cuts)
  call mls_shape_sums(kc, n, ndim, mb, x, h, nstart, nlist, coef, phisum, gphisum)
 end subroutine mls_gradient
 
@@ -247,6 +253,7 @@ subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v
  use sph_smoothing, only: conservative_smoothing
  use bnd_ghosts, only: ghost_list
  use pair_kernel, only: pair_kernel_t, kernel_choice
+ use damage_pairs, only: pair_rule
  implicit none
  integer, intent(in) :: n, ns, ndim, kern
  !f2py integer optional, intent(in) :: kern = 0
@@ -259,12 +266,14 @@ subroutine conservative_smoothing_point(n, ns, ndim, alpha, x, m, rho, h, mat, v
  !f2py integer, intent(hide), depend(s) :: ns = shape(s,1)
  integer(i8), allocatable :: nstart(:)
  integer, allocatable :: nlist(:), counts(:)
+ type(pair_rule) :: no_cuts
  type(ghost_list) :: no_ghosts
  type(pair_kernel_t) :: kc
  kc = kernel_choice(kern, ndim)
  allocate(nstart(n+1), counts(n))
  call build_neighbours(n, ndim, x, h, 0.5d0*kc%support, nstart, nlist, counts)
- call conservative_smoothing(kc, n, ns, alpha, x, m, rho, h, mat, nstart, nlist, no_ghosts, v, e, s)
+ call conservative_smoothing(kc, n, ns, alpha, x, m, rho, h, mat, nstart, nlist, no_ghosts, v, e, s, &
+                             no_cuts)
 end subroutine conservative_smoothing_point
 
 !> OpenMP threads the core will use (1 when built without OpenMP).

@@ -16,7 +16,8 @@
 !!   D_i = (m_i/rho_i) W(0, h_i) + sum_j (2 m_j/(rho_i + rho_j)) W(r_ij, h_ij),
 !! h_ij = (h_i + h_j)/2, over neighbours of the same material only (the fields
 !! of different materials are not averaged: a fluid keeps S = 0, and e is not
-!! carried across an EOS boundary).  Inside a uniform body D_i = D_j and this is
+!! carried across an EOS boundary), nor across a crack (pairs with a fully damaged
+!! particle or a broken bond, damage_pairs).  Inside a uniform body D_i = D_j and this is
 !! the published form; everywhere sum_j C_ij <= alpha m_i, so with 0 <= alpha <= 1
 !! each new f_i is a convex combination of old values (no new extrema, a uniform
 !! field is unchanged exactly).  C_ij = C_ji bitwise, so sum_i m_i v_i and
@@ -45,6 +46,7 @@ module sph_smoothing
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
  use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns, ghost_int_columns
+ use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
  public :: conservative_smoothing
@@ -54,7 +56,8 @@ module sph_smoothing
 contains
 
  !> Smooth v [cm/us], e [cm^2/us^2] and (ns = n) S [Mbar] toward their kernel averages (see header).
- subroutine conservative_smoothing(kc, n, ns, alpha, x, m, rho, h, mat, nstart, nlist, gl, v, e, s)
+ subroutine conservative_smoothing(kc, n, ns, alpha, x, m, rho, h, mat, nstart, nlist, gl, v, e, &
+                                   s, rule)
   type(pair_kernel_t), intent(in) :: kc   !< the run's kernel
   integer, intent(in) :: n, ns         !< ns = n with deviatoric stress, else 1 (unused)
   real(dp), intent(in) :: alpha        !< smoothing coefficient [1], 0 < alpha <= 1
@@ -64,6 +67,7 @@ contains
   integer, intent(in) :: nlist(*)
   type(ghost_list), intent(in) :: gl   !< ghosts: neighbours n+1 .. n+gl%n
   real(dp), intent(inout) :: v(3,n), e(n), s(6,ns)
+  type(pair_rule), intent(in) :: rule  !< pairs not smoothed: across a crack
   real(dp), allocatable :: dinv(:), g(:), hot(:,:), vn(:,:), en(:), sn(:,:), se(:,:)
   integer, allocatable :: mate(:)
   real(dp) :: cij, dvi(3), dei, heat, dsi(6), vij(3), dx(3), r2, hij, w, gw(3), di
@@ -97,13 +101,14 @@ contains
   call ghost_columns(gl, n, hot, [k_x], [k_v])
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,dx,r2,hij,w,gw,di) &
-  !$omp shared(dinv, g, h, hot, kc, m, mat, mate, n, nstart, rho, x)
+  !$omp shared(dinv, g, h, hot, kc, m, mat, mate, n, nstart, rho, x, rule)
   do i = 1, n
    di = m(i)/rho(i)*self_w(kc, h(i))
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
     g(k) = 0.0_dp
     if (mate(j) /= mat(i)) cycle
+    if (pair_cut(rule, i, j, -1.0_dp)) cycle        ! (as if in tension: cut by any separation)
     ! from operands that are the same bits for (j,i)
     dx = x(:,i) - hot(k_x:k_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)

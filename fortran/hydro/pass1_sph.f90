@@ -27,6 +27,7 @@ module sph_kinematics
  use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use sph_renormalise, only: correction_matrix, apply_correction
  use bnd_ghosts, only: ghost_list, ghost_columns
+ use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
  public :: kinematics, velocity_rates
@@ -38,7 +39,7 @@ contains
 
  !> Density (eq. 7) or its rate (eq. 1), div v, |curl v|, (strength) dv/dx (eq. 11), (nb = n) B_i.
  subroutine kinematics(kc, n, ndim, ng, nb, x, v, h, m, nstart, nlist, ghosts, summation, rho, &
-                       drhodt, divv, curlv, nneigh, gradv, bmat)
+                       drhodt, divv, curlv, nneigh, gradv, bmat, rule)
   type(pair_kernel_t), intent(in) :: kc  !< the run's kernel
   integer, intent(in) :: n, ndim, ng   !< ng = n with strength, else 1 (gradv unused)
   integer, intent(in) :: nb            !< nb = n: renormalise (bmat formed), else 1 (unused)
@@ -52,6 +53,7 @@ contains
   integer, intent(out) :: nneigh(n)         !< neighbours inside the support
   real(dp), intent(out) :: gradv(3,3,ng)    !< velocity gradient dv^a/dx^b [1/us] (ng = n)
   real(dp), intent(out) :: bmat(3,3,nb)     !< correction matrices B_i [1] (nb = n)
+  type(pair_rule), intent(in) :: rule       !< pairs cut by damage or broken bonds
   real(dp) :: dx(3), dv(3), gw(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
               mj, r2, hij, w, wsum, rhoi
   real(dp), allocatable :: hot(:,:)
@@ -80,7 +82,7 @@ contains
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp private(j,k,a,nn,mj,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r2,hij,w,wsum,rhoi) &
   !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, kc, m, n, ndim, nneigh, nstart) &
-  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x)
+  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x, rule)
   do i = 1, n
    wsum = m(i)*self_w(kc, h(i))
    gv = 0.0_dp
@@ -93,6 +95,7 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(h(i), hot(k_h,j))
     if (.not. pair_inside(kc, r2, hij)) cycle
+    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
     nn = nn + 1
     call pair_w_gradient(kc, dx, r2, hij, w, gw)
     mj = hot(k_mv,j)

@@ -33,6 +33,7 @@ module pass2_stress_difference
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor, art_pair_terms
  use sph_renormalise, only: surface_weight
+ use damage_pairs, only: pair_rule, pair_cut
  use utils_tensor, only: voigt_dot, voigt_contract
  implicit none
  private
@@ -42,7 +43,7 @@ contains
 
  !> a [cm/us^2], de/dt [cm^2/us^3] and signal speeds of n particles (eq. 32 + free surface).
  subroutine forces_stress_difference(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, &
-                                     bmat, divv, gradv, a, dedt, vsig)
+                                     bmat, divv, gradv, a, dedt, vsig, rule)
   integer, intent(in) :: n, ndim
   logical, intent(in) :: strength, art   !< deviatoric stress; artificial stress
   integer, intent(in) :: nexp            !< exponent n of f_ij^n
@@ -54,6 +55,7 @@ contains
   real(dp), intent(in) :: divv(n)        !< renormalised div v [1/us] (pass 1)
   real(dp), intent(in) :: gradv(3,3,*)   !< renormalised dv^a/dx^b [1/us] (pass 1, strength)
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
+  type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   real(dp) :: dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
               ri(6), si(6), sj(6), sgs(6), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, ai(3), &
               dei, mumax, mj, fij, pi_, rhoi, vj
@@ -64,7 +66,7 @@ contains
   kc = cache%kern
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, bmat, divv, gradv) &
-  !$omp shared(kc, a, dedt, vsig) &
+  !$omp shared(kc, a, dedt, vsig, rule) &
   !$omp private(j, k, dx, dv, gw, gb, tg, asd, dsum, bi, rij, sgs, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, ai, dei, mumax, mj, fij, pi_, rhoi, vj, ri, si, sj)
   do i = 1, n
@@ -84,6 +86,7 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
     if (.not. pair_inside(kc, r2, hij)) cycle
+    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
     if (r2 <= 0.0_dp) cycle
     call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)

@@ -19,6 +19,8 @@ module step_driver
  use sph_smoothing, only: conservative_smoothing
  use pair_kernel, only: kernel_choice
  use kernels, only: kernel_support
+ use damage_step, only: damaged_pressure
+ use damage_pairs, only: pair_rule, pair_rule_setup
  implicit none
  private
  public :: advance, step_derivatives_and_dt
@@ -97,6 +99,8 @@ contains
   integer, intent(in) :: max_steps
   integer, intent(out) :: nsteps, status, bad, check, limiter, builds
   type(half_step) :: hs
+  type(pair_rule) :: rule
+  real(dp), allocatable :: heff(:)
   real(dp) :: dtu
   logical :: last
   integer :: builds0
@@ -122,10 +126,12 @@ contains
    call kick_drift(ps, ctl, mt, dtu, hs)
    call derivatives(ps, ctl, mt, kept%nl, kept%gl)
    call kick(ps, ctl, mt, dtu, hs)
-   if (ctl%smoothing_alpha > 0.0_dp) &
+   if (ctl%smoothing_alpha > 0.0_dp) then
+    call pair_rule_setup(ps, ctl, mt, kept%gl, rule, heff)     ! not across cracks
     call conservative_smoothing(kernel_choice(ctl%kernel, ctl%ndim), ps%n, size(ps%s, 2), &
                                 ctl%smoothing_alpha, ps%x, ps%m, ps%rho, ps%h, ps%mat, &
-                                kept%nl%start, kept%nl%list, kept%gl, ps%v, ps%e, ps%s)
+                                kept%nl%start, kept%nl%list, kept%gl, ps%v, ps%e, ps%s, rule)
+   endif
    t = merge(t_end, t + dtu, last)
    nsteps = nsteps + 1
    call timestep(ps, ctl, dt, limiter)
@@ -140,6 +146,7 @@ contains
    endif
   enddo
   call pressure_and_speed(ps, ctl, mt)
+  if (ctl%has_damage) call damaged_pressure(ps, ctl)   ! the pressure the material carries
   call keep(ps, ctl)
   builds = kept%nl%builds - builds0
  end subroutine advance

@@ -263,6 +263,8 @@ def test_hydro_deck_allocates_no_stress():
     assert not st.has("strength") and st.s.shape == (1, 6) and st.dsdt.shape == (1, 6)
     assert st.eps_p.shape == st.epsdot_p.shape == st.w_p.shape == (1,)
     placeholders = 2 * 6 * 8 + 3 * 8 + 4          # s, dsdt; eps_p, epsdot_p, w_p; mls_order
+    placeholders += 3 * 8 + 3 * 4 + 2 * 2 * 8      # damage: dcbrt, dcbrtdt, sigma1; n_active,
+    #                                               n_load, n_flaws; flaws_start, bonds_start
     assert st.nbytes() == st.n * ParticleState.bytes_per_particle() + placeholders
     assert "deviatoric_stress" not in output_fields(st, sim.materials)
     solid = Simulation(parse_deck_text((DECKS / "elastic_wave.deck").read_text(),
