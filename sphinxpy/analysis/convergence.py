@@ -52,8 +52,10 @@ geometry 1d
 time stop = {stop}
 resolution dx = {dx!r}
 material gas  eos = ideal-gas  gamma = 1.4
-body box  material = gas  lower = {a}  upper = 0  density = {rl}  pressure = {pl}  velocity = {ul}
-body box  material = gas  lower = 0  upper = {b}  density = {rr}  pressure = {pr}  velocity = {ur}  dx = {dx * rl / rr!r}
+body box  material = gas  lower = {a}  upper = 0  density = {rl}  pressure = {pl}  &
+    velocity = {ul}
+body box  material = gas  lower = 0  upper = {b}  density = {rr}  pressure = {pr}  &
+    velocity = {ur}  dx = {dx * rl / rr!r}
 """, filename=f"toro{test}.deck")
 
 

@@ -77,7 +77,8 @@ class RiemannAnswer:
             return None
         ids = [materials.index(b["material"]) for b in pair]
         gammas = {float(g) for g in materials.constant("eos", "gamma")[ids]}
-        if any(materials.models("eos")[k] != "ideal-gas" or materials.models("strength")[k] != "none"
+        if any(materials.models("eos")[k] != "ideal-gas"
+               or materials.models("strength")[k] != "none"
                for k in ids) or len(gammas) != 1:
             return None
         gamma = gammas.pop()
@@ -99,7 +100,8 @@ class RiemannAnswer:
                 f"p* = {self.p_star:.6g} Mbar, u* = {self.u_star:.6g} cm/us")
 
     def _speeds(self, state, sign):
-        """Speeds [cm/us] of the outer and inner edge of one side's wave (sign -1 left, +1 right)."""
+        """Speeds [cm/us] of the outer and inner edge of one side's wave (sign -1 left, +1
+        right)."""
         rho, u, p = state
         g = self.gamma
         c = np.sqrt(g * p / rho)

@@ -65,8 +65,8 @@ def _assemble() -> dict:
     ordered = [_owned(s, "deck") for s in (TITLE, UNITS, GEOMETRY)]
     ordered += [_owned(s, p.name) for p in PACKAGES for s in p.sections]
     ordered += [_owned(RESOLUTION, "bodies"), _owned(DOMAIN, "bodies"),
-                _owned(OUTPUT, "output"), _owned(WATCHDOG, "output"), _material(), _owned(BODY, "bodies"),
-                _owned(TRACER, "output")]
+                _owned(OUTPUT, "output"), _owned(WATCHDOG, "output"), _material(),
+                _owned(BODY, "bodies"), _owned(TRACER, "output")]
     return {section.name: section for section in ordered}
 
 

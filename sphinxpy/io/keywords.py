@@ -60,7 +60,7 @@ WATCHDOG = Section(
         Param("energy_floor", "real", "Most negative specific internal energy tolerated, in "
               "units of the run's largest c^2 or |v|^2 at t = 0 (a body started in tension at e = 0 "
               "releases its stored elastic energy to e < 0 of order P^2/(2 K rho): some 1e-4 "
-              "of c^2).", default=1e-2,
+              "of c^2; debris gone wrong reaches -0.3).", default=0.1,
               range=NON_NEGATIVE),
         Param("checks", "bool", "Whether the density, negative-energy and EOS-range checks "
               "stop the run (the energy checks always apply).", default=True),

@@ -16,9 +16,9 @@ checked, vectorised over the particles:
 * the specific internal energy: below -``energy_floor`` times the run's specific energy scale
   (the largest c^2 or |v|^2 at t = 0).  Not zero: e is measured from the EOS's reference, and
   a body that starts in tension or compression at e = 0 holds elastic energy that a release
-  turns into e < 0 (of order P^2/(2 K rho), ~1e-4 c^2 at 1% strain); the default 1e-2 lies far
-  above that and far below the debris energies the check is for (-0.3 c^2 in issue 12's disc
-  impact);
+  turns into e < 0 (of order P^2/(2 K rho), ~1e-4 c^2 at 1% strain); the default 0.1 lies far
+  above that and below the debris energies the check is for (-0.3 of |v|^2 in issue 12's disc
+  impact), and above the transient -0.02 c^2 of a free surface's first tension at impact;
 * the pressure and density against the EOS's range: the Mie-Grueneisen EOS holds between
   P = -rho0 c0^2 (its linear tension branch at rho = 0) and its Hugoniot cap
   s eta = 0.9 (eta = 1 - rho0/rho, beyond which fortran/eos/eos_gruneisen.f90 extrapolates);

@@ -450,7 +450,12 @@ def test_version_1_files_continue(name):
     restore(continued, data)
     stop = deck.section("time")["stop"]
     continued.advance_to(stop)
-    reference = simulate(deck, data.time)
+    # the reference starts with the file's masses: 0.1.0 did not scale them to the kernel's
+    # lattice sum under summation density (docs/numerics-changes.md, default kernel entry)
+    reference = Simulation(deck)
+    reference.state.m[:] = data.arrays["m"]
+    reference.start()
+    reference.advance_to(data.time)
     reference.advance_to(stop)
     assert continued.state.step == reference.state.step
     tol = V1_TOLERANCE[name]

@@ -22,7 +22,7 @@ BAR = """
 title    uniform steel bar with bonds
 geometry 1d
 time     stop = 0.2 us  cfl = 0.3
-hydro    density = continuity  smoothing = rate
+hydro    density = continuity  smoothing = rate  kernel = cubic
 viscosity alpha = 1.0  beta = 2.0
 resolution dx = {dx} cm  h_over_dx = 1.5
 material steel  preset = steel4340  eos = gruneisen  strength = epp  damage = bonds  bond_stress = {sc}

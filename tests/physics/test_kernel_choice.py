@@ -143,11 +143,11 @@ body box  material = gas  lower = 0  upper = 1  density = 1  pressure = 1
 
 
 def test_deck_selects_the_kernel():
-    """`hydro kernel = ...` reaches the core's controls; the default is the cubic."""
+    """`hydro kernel = ...` reaches the core's controls; the default is the quintic (docs/accuracy.md)."""
     assert core.Controls.from_deck(parse_deck_text(DECK.format(kernel="wendland-c2"))).kernel \
         == "wendland-c2"
     default = parse_deck_text(DECK.replace("hydro    kernel = {kernel}\n", ""))
-    assert core.Controls.from_deck(default).kernel == "cubic"
+    assert core.Controls.from_deck(default).kernel == "quintic"
 
 
 def test_unknown_kernel_is_a_one_line_deck_error():

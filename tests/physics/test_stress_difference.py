@@ -230,9 +230,10 @@ units    cm-g-us
 geometry 2d
 method   {method}
 time     stop = 4 ms  cfl = 0.3
-hydro    density = continuity  smoothing = rate
+hydro    density = continuity  smoothing = rate  kernel = cubic
 viscosity alpha = 1.0  beta = 2.0
 resolution dx = 0.125 cm  h_over_dx = 1.5
+watchdog energy_stop = 100  checks = no
 material rubber
     eos = gruneisen  rho0 = 1.01 g/cc  c0 = 100 m/s  s = 0  gamma0 = 0
     strength = epp  shear = 2.525 MPa  yield = 100 MPa

@@ -9,6 +9,7 @@ import pytest
 from sphinxpy.cli import main
 from sphinxpy.deck import DeckError, parse_deck_text
 from sphinxpy.errors import SetupWarning
+from sphinxpy.kernels import lattice_errors
 from sphinxpy.materials import MaterialTable
 from sphinxpy.materials.library import PRESETS
 from sphinxpy.run import Simulation
@@ -39,8 +40,11 @@ def test_body_density_defaults_to_the_materials_rho0():
     sim, notes = warnings_of(lambda: Simulation(d))
     assert not notes, notes
     assert np.all(sim.state.rho == 18.167) and np.all(sim.state.p == 0.0)
+    # summation density: the masses carry the kernel's lattice sum (docs/accuracy.md)
+    lattice = 1.0 + lattice_errors(d.section("hydro")["kernel"], 1, 1.5).density
     mass = sim.state.m.sum()
-    assert abs(mass - 18.167 * 0.2) <= 1e-12 * mass, f"mass {mass} != rho0 x length"
+    assert abs(mass - 18.167 * 0.2 / lattice) <= 1e-12 * mass, \
+        f"mass {mass} != rho0 x length / {lattice}"
 
 
 def test_a_material_without_rho0_needs_a_density():

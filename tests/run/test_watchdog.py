@@ -73,7 +73,7 @@ FLYER = (DECKS / "flyer_plate.deck").read_text()
     ("rho", 25 * 2.703, "times the reference density"),
     ("rho", 2.703 / (1 - 0.9 / 1.4) * 1.01, "beyond the EOS's Hugoniot cap"),
     ("p", -2.703 * 0.524 ** 2 * 1.5, "below the EOS's range"),
-    ("e", -0.01, "negative internal energy")])
+    ("e", -0.05, "negative internal energy")])
 def test_each_particle_check_names_the_particle(field, value, words):
     """A state with one particle set outside a range stops at the next check, naming it."""
     sim = Simulation(parse_deck_text(FLYER, filename="flyer.deck"))
@@ -87,7 +87,7 @@ def test_each_particle_check_names_the_particle(field, value, words):
 def test_checks_off_leaves_the_particles_alone():
     sim = Simulation(parse_deck_text(FLYER + "watchdog checks = no\n", filename="flyer.deck"))
     sim.start()
-    sim.state.e[5] = -0.01
+    sim.state.e[5] = -0.05
     sim.watchdog.check(sim)
 
 
