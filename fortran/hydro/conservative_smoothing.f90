@@ -108,7 +108,9 @@ contains
     j = nlist(k)
     g(k) = 0.0_dp
     if (mate(j) /= mat(i)) cycle
-    if (pair_cut(rule, i, j, -1.0_dp)) cycle        ! (as if in tension: cut by any separation)
+    if (rule%active) then
+     if (pair_cut(rule, i, j, -1.0_dp)) cycle        ! (as if in tension: cut by any separation)
+    endif
     ! from operands that are the same bits for (j,i)
     dx = x(:,i) - hot(k_x:k_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)

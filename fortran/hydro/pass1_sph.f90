@@ -95,7 +95,9 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(h(i), hot(k_h,j))
     if (.not. pair_inside(kc, r2, hij)) cycle
-    if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
+    endif
     nn = nn + 1
     call pair_w_gradient(kc, dx, r2, hij, w, gw)
     mj = hot(k_mv,j)

@@ -99,7 +99,9 @@ contains
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(hi, cache%hot(c_h,j))
     if (.not. pair_inside(kc, r2, hij)) cycle
-    if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    if (rule%active) then
+     if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
+    endif
     nn = nn + 1                  ! (a coincident neighbour still has W(0))
     call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)

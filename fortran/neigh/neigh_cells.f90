@@ -23,10 +23,12 @@
 !! particle satisfies |x_i - x0_i - c| + reach (h_i - h0_i) <= skin reach h0_i for one
 !! common displacement c (then no pair closer than reach (h_i + h_j) can be missing: a pair
 !! outside the list was reach (1 + skin)(h0_i + h0_j) apart, and x_i - x_j moved by at most
-!! |x_i - x0_i - c| + |x_j - x0_j - c|); c is the midrange of the displacements, so a body
-!! that moves as a whole, or two that move against each other, use the whole skin of the
-!! pair before the list is rebuilt.  With boundary planes c = 0 (a ghost moves as the
-!! mirror image of its source).  The pair loops skip candidates outside the support.
+!! |x_i - x0_i - c| + |x_j - x0_j - c|).  Two c are tried: 0, which suits particles of
+!! unequal h where the fast ones have the large h (a shock tube), and the midrange of the
+!! displacements, so that a body that moves as a whole, or two that move against each
+!! other, use the whole skin of the pair before the list is rebuilt.  With boundary planes
+!! only c = 0 (a ghost moves as the mirror image of its source).  The pair loops skip
+!! candidates outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
  use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes, plane_none
@@ -79,22 +81,14 @@ contains
   real(dp), intent(in) :: planes(3, max_planes)
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
-  real(dp) :: c(3), f
+  real(dp) :: f
   logical :: valid
-  integer :: i, nt
+  integer :: nt
 
   valid = h0(1) > 0.0_dp
-  if (valid) then
-   c = 0.0_dp
-   if (all(nint(planes(1,:)) == plane_none)) c = common_displacement(n, ndim, x, x0)
-   !$omp parallel do default(none) schedule(static) reduction(.and.:valid) if(n >= min_parallel) &
-   !$omp shared(c, h, h0, n, nl, x, x0)
-   do i = 1, n
-    valid = valid .and. norm2(x(:,i) - x0(:,i) - c) + nl%reach*(h(i) - h0(i)) <= &
-                        nl%skin*nl%reach*h0(i)
-   enddo
-   !$omp end parallel do
-  endif
+  if (valid) valid = covered(n, x, h, x0, h0, nl%skin, nl%reach, [0.0_dp, 0.0_dp, 0.0_dp])
+  if (h0(1) > 0.0_dp .and. .not. valid .and. all(nint(planes(1,:)) == plane_none)) &
+   valid = covered(n, x, h, x0, h0, nl%skin, nl%reach, common_displacement(n, ndim, x, x0))
   if (valid .and. allocated(nl%start)) return
   if (.not. valid) then
    x0 = x
@@ -118,6 +112,23 @@ contains
   endif
   nl%builds = nl%builds + 1
  end subroutine update_neighbours
+
+ !> Whether every particle is still covered by the list of reference (x0, h0) and skin:
+ !! |x - x0 - c| + reach (h - h0) <= skin reach h0 for the common displacement c [cm].
+ logical function covered(n, x, h, x0, h0, skin, reach, c)
+  integer, intent(in) :: n
+  real(dp), intent(in) :: x(3,n), h(n), x0(3,n), h0(n), skin, c(3)
+  real(dp), intent(in) :: reach      !< the kernel's support radius R/2 (see the header)
+  integer :: i
+  covered = .true.
+  !$omp parallel do default(none) schedule(static) reduction(.and.:covered) &
+  !$omp if(n >= min_parallel) shared(c, h, h0, n, reach, skin, x, x0)
+  do i = 1, n
+   covered = covered .and. norm2(x(:,i) - x0(:,i) - c) + reach*(h(i) - h0(i)) <= &
+                           skin*reach*h0(i)
+  enddo
+  !$omp end parallel do
+ end function covered
 
  !> Midrange (min + max)/2 of the displacements x - x0 along each of the ndim axes [cm].
  function common_displacement(n, ndim, x, x0) result(c)
