@@ -76,7 +76,8 @@ FLYER = (DECKS / "flyer_plate.deck").read_text()
     ("e", -0.05, "negative internal energy")])
 def test_each_particle_check_names_the_particle(field, value, words):
     """A state with one particle set outside a range stops at the next check, naming it."""
-    sim = Simulation(parse_deck_text(FLYER, filename="flyer.deck"))
+    # (energy_stop raised: one particle's e = -0.05 is 26% of the flyer's energy)
+    sim = Simulation(parse_deck_text(FLYER + "watchdog energy_stop = 10\n", filename="flyer.deck"))
     sim.start()
     getattr(sim.state, field)[123] = value
     with pytest.raises(WatchdogStop, match=words) as info:
@@ -85,7 +86,7 @@ def test_each_particle_check_names_the_particle(field, value, words):
 
 
 def test_checks_off_leaves_the_particles_alone():
-    sim = Simulation(parse_deck_text(FLYER + "watchdog checks = no\n", filename="flyer.deck"))
+    sim = Simulation(parse_deck_text(FLYER + "watchdog checks = no  energy_stop = 10\n", filename="flyer.deck"))
     sim.start()
     sim.state.e[5] = -0.05
     sim.watchdog.check(sim)
