@@ -50,6 +50,7 @@ _ENERGY = "g cm^2/us^2"
 _UNITS = {"t": "us", "step": "1", "dt": "us", "limiter": "", "particles": "1", "wall": "s",
           "mass": "g", "px": "g cm/us", "py": "g cm/us", "pz": "g cm/us", "kinetic": _ENERGY,
           "internal": _ENERGY, "package": _ENERGY, "total": _ENERGY, "energy_drift": "1",
+          "watchdog": "",
           "tracer": "", "id": "1", "x": "cm", "y": "cm", "z": "cm", "vx": "cm/us",
           "vy": "cm/us", "vz": "cm/us", "rho": "g/cm^3", "p": "Mbar", "e": "cm^2/us^2",
           "eps_p": "1", "temperature": "K"} | {name: "Mbar" for name in _STRESS}
