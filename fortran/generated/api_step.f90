@@ -64,7 +64,7 @@ subroutine derivatives(&
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
  double precision, intent(in) :: ctl_real(44)
- integer, intent(in) :: ctl_int(19)
+ integer, intent(in) :: ctl_int(20)
  double precision, intent(in) :: t
  double precision, intent(out) :: dt
  integer, intent(out) :: limiter, bad, failed_check
@@ -188,7 +188,7 @@ subroutine advance(&
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
  double precision, intent(in) :: ctl_real(44)
- integer, intent(in) :: ctl_int(19)
+ integer, intent(in) :: ctl_int(20)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt
  double precision, intent(in) :: t_end

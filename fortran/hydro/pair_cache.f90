@@ -2,9 +2,11 @@
 !! and a half instead of ten scattered arrays): named rows of one array, and the tensors the
 !! packages need.  The particle i side of a pair reads the same copies, so both sides use the
 !! same bits.  Ghost particles (and later halo copies) are further columns, n+1 .. n+ng,
-!! transformed copies of their sources' (bnd_ghosts).
+!! transformed copies of their sources' (bnd_ghosts).  The cache also carries the run's kernel
+!! (pair_kernel), so that every force pass reads W_ij from the one choice.
 module pair_cache
  use sph_kinds, only: dp, min_parallel
+ use pair_kernel, only: pair_kernel_t
  use viscosity, only: balsara_factor
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_voigt_columns
  implicit none
@@ -25,6 +27,7 @@ module pair_cache
 
  !> The neighbour data of the force pass.
  type, public :: force_cache
+  type(pair_kernel_t) :: kern           !< the run's kernel
   real(dp), allocatable :: hot(:,:)     !< (n_force_rows, j)
   real(dp), allocatable :: s(:,:)       !< S_j [Mbar], Voigt (6, j), with strength
   real(dp), allocatable :: srho2(:,:)   !< S_j/rho_j^2 (6, j), with strength
@@ -37,8 +40,9 @@ contains
 
  !> The force pass's neighbour data of n particles (strength: ns = n; art: nr = n; ring
  !! weights w of a curvilinear geometry: nw = n, and the masses m are then m / w).
- subroutine build_force_cache(n, ndim, ns, nr, nw, balsara, with_p, x, v, h, m, w, rho, p, cs, &
-                              divv, curlv, s, rart, gl, cache)
+ subroutine build_force_cache(kc, n, ndim, ns, nr, nw, balsara, with_p, x, v, h, m, w, rho, p, &
+                              cs, divv, curlv, s, rart, gl, cache)
+  type(pair_kernel_t), intent(in) :: kc   !< the run's kernel
   integer, intent(in) :: n, ndim, ns, nr, nw
   logical, intent(in) :: balsara
   logical, intent(in) :: with_p          !< keep the row c_p (the passes that read P itself)
@@ -50,6 +54,7 @@ contains
   integer :: i, nt
 
   nt = n + gl%n
+  cache%kern = kc
   allocate(cache%hot(merge(n_force_rows, c_p - 1, with_p),nt))   ! c_p is the last row
   if (ns == n) allocate(cache%s(6,nt), cache%srho2(6,nt))
   if (nr == n) allocate(cache%rart(6,nt), cache%spacing(nt))

@@ -39,8 +39,7 @@
 !! counts and (strength) dv/dx, and sph_kinematics is not called: one pair pass per step.
 module pass2_sph
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use kernel_cubic, only: kernel_norm
- use pair_kernel, only: pair_h, pair_gradient
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, c_p
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor, art_pair_terms
@@ -71,17 +70,18 @@ contains
   integer, intent(inout) :: nneigh(n)                        !< formed when fused
   real(dp), intent(inout) :: gradv(3,3,*)                    !< formed when fused (strength)
   type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
-  real(dp) :: sigma, dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), ri(6), &
+  real(dp) :: dx(3), dv(3), gw(3), gk(3), gv(3,3), tg(3), sgi(6), sgj(6), rij(6), ri(6), &
               r2, rinv, hij, hinv, hd, vdotx, muabs, pij, pri, prij, ai(3), dei, mumax, mj, fij, &
               tj(3), heat, rr
+  type(pair_kernel_t) :: kc
   integer(i8) :: k
   integer :: i, j, c, nn
   logical :: curvilinear
 
-  sigma = kernel_norm(ndim)
+  kc = cache%kern
   curvilinear = allocated(cache%w)
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, volumes, sigma) &
+  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, fused, volumes, kc) &
   !$omp shared(curvilinear, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv, rule) &
   !$omp private(j, k, c, nn, dx, dv, gw, gk, gv, tg, sgi, sgj, rij, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, pri, prij, ai, dei, mumax, mj, fij, ri, tj, heat, rr)
@@ -101,13 +101,13 @@ contains
     dx = cache%hot(c_x:c_x+2,i) - cache%hot(c_x:c_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
-    if (r2 >= 4.0_dp*hij*hij) cycle
+    if (.not. pair_inside(kc, r2, hij)) cycle
     if (rule%active) then
      if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
     endif
     nn = nn + 1
     if (r2 <= 0.0_dp) cycle
-    call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
+    call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
     if (fused) then
      gk = gw*cache%hot(c_vol,j)
@@ -125,7 +125,7 @@ contains
     if (volumes) rr = cache%hot(c_rho,i)/cache%hot(c_rho,j)
     if (curvilinear) pij = pij*0.5_dp*(cache%w(i) + cache%w(j))/cache%w(i)
     if (art) then
-     fij = mj*pair_factor(cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
+     fij = mj*pair_factor(kc, cache%spacing(i), cache%spacing(j), r2*rinv*hinv, hinv, nexp)
      call art_pair_terms(fij, rr*ri, cache%rart(:,j)/rr, gw, dv, ai, dei)
     endif
     prij = rr*pri + cache%hot(c_prho2,j)/rr + pij

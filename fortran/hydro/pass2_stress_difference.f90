@@ -28,8 +28,7 @@
 !! form.  With the artificial stress its pair terms are added as in pass2_sph.
 module pass2_stress_difference
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use kernel_cubic, only: kernel_norm
- use pair_kernel, only: pair_h, pair_gradient
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_gradient
  use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_cs, c_fbal, c_vol, c_p
  use viscosity, only: viscosity_params, pair_viscosity
  use sph_artificial_stress, only: pair_factor, art_pair_terms
@@ -57,16 +56,17 @@ contains
   real(dp), intent(in) :: gradv(3,3,*)   !< renormalised dv^a/dx^b [1/us] (pass 1, strength)
   real(dp), intent(out) :: a(3,n), dedt(n), vsig(n)
   type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
-  real(dp) :: sigma, dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
+  real(dp) :: dx(3), dv(3), gw(3), gb(3), tg(3), asd(3), dsum(3), bi(3,3), rij(6), &
               ri(6), si(6), sj(6), sgs(6), r2, rinv, hij, hinv, hd, vdotx, muabs, pij, ai(3), &
               dei, mumax, mj, fij, pi_, rhoi, vj
+  type(pair_kernel_t) :: kc
   integer(i8) :: k
   integer :: i, j
 
-  sigma = kernel_norm(ndim)
+  kc = cache%kern
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
   !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, bmat, divv, gradv) &
-  !$omp shared(sigma, a, dedt, vsig, rule) &
+  !$omp shared(kc, a, dedt, vsig, rule) &
   !$omp private(j, k, dx, dv, gw, gb, tg, asd, dsum, bi, rij, sgs, r2, rinv, hij, hinv, hd) &
   !$omp private(vdotx, muabs, pij, ai, dei, mumax, mj, fij, pi_, rhoi, vj, ri, si, sj)
   do i = 1, n
@@ -85,12 +85,12 @@ contains
     dx = cache%hot(c_x:c_x+2,i) - cache%hot(c_x:c_x+2,j)
     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
     hij = pair_h(cache%hot(c_h,i), cache%hot(c_h,j))
-    if (r2 >= 4.0_dp*hij*hij) cycle
+    if (.not. pair_inside(kc, r2, hij)) cycle
     if (rule%active) then
      if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
     endif
     if (r2 <= 0.0_dp) cycle
-    call pair_gradient(dx, r2, hij, sigma, ndim, hinv, rinv, hd, gw)
+    call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
     dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
     vdotx = dv(1)*dx(1) + dv(2)*dx(2) + dv(3)*dx(3)
     mj = cache%hot(c_m,j)
@@ -98,7 +98,7 @@ contains
                         cache%hot(c_fbal,i), cache%hot(c_fbal,j), rhoi, cache%hot(c_rho,j), &
                         pij, muabs)
     mumax = max(mumax, muabs)
-    if (art) call art_pair_terms(mj*pair_factor(cache%spacing(i), cache%spacing(j), &
+    if (art) call art_pair_terms(mj*pair_factor(kc, cache%spacing(i), cache%spacing(j), &
                                                 r2*rinv*hinv, hinv, nexp), &
                                  ri, cache%rart(:,j), gw, dv, ai, dei)
     vj = cache%hot(c_vol,j)

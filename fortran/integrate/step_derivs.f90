@@ -26,6 +26,7 @@ module step_derivs
  use sph_mls, only: mls_kinematics, basis_size, mls_ghost_coefficients
  use viscosity, only: viscosity_params
  use pair_cache, only: force_cache, build_force_cache
+ use pair_kernel, only: pair_kernel_t, kernel_choice
  use pass2_sph, only: forces_sph
  use pass2_stress_difference, only: forces_stress_difference
  use pass2_mls, only: forces_mls
@@ -58,6 +59,7 @@ contains
   integer, allocatable :: order_used(:), mls_flag(:), flage(:)
   type(force_cache) :: cache
   type(viscosity_params) :: visc
+  type(pair_kernel_t) :: kc
   type(pair_rule) :: rule
   real(dp), allocatable, target :: seff(:,:), heff(:)
   real(dp), pointer, contiguous :: sforce(:,:), hpair(:)
@@ -65,6 +67,7 @@ contains
   integer :: ns, nb, nr, nm, mb
 
   ns = size(ps%s, 2)
+  kc = kernel_choice(ctl%kernel, ctl%ndim)
   summation = .not. ctl%continuity
   allocate(gradv(3,3,ns))
   ! Correction matrices only for the stress-difference method; MLS coefficients only when
@@ -96,10 +99,10 @@ contains
   fused = .not. ctl%balsara .and. ctl%method /= method_stress_difference .and. &
           (.not. summation .or. all_mls)
   if (.not. (fused .or. all_mls)) &
-   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, mw, nl%start, nl%list, gl, &
+   call kinematics(kc, ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, mw, nl%start, nl%list, gl, &
                    summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat, rule)
   order_used = -1
-  if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, hpair, &
+  if (any_mls) call mls_kinematics(kc, ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, hpair, &
                                    mw, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
                                    .not. fused, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, &
                                    gradv, coef, order_used, rule)
@@ -118,7 +121,7 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, &
+  call build_force_cache(kc, ps%n, ctl%ndim, ns, nr, &
                          merge(ps%n, 0, ctl%geometry /= geometry_cartesian), ctl%balsara, &
                          any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage, &
                          ps%x, ps%v, hpair, mw, wt, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, &

@@ -17,6 +17,8 @@ module step_driver
  use step_leapfrog, only: kick_drift, kick, half_step
  use step_timestep, only: timestep, first_bad
  use sph_smoothing, only: conservative_smoothing
+ use pair_kernel, only: kernel_choice
+ use kernels, only: kernel_support
  use damage_step, only: damaged_pressure
  use damage_pairs, only: pair_rule, pair_rule_setup
  implicit none
@@ -52,14 +54,14 @@ contains
  end subroutine step_derivatives_and_dt
 
  !> Start from the kept list when the state's reference (x0, h0) and the controls it was
- !! built for are the kept ones, else from none (the first update builds it).
+ !! built for (skin, kernel reach, planes) are the kept ones, else from none (the first update builds it).
  subroutine take_kept(ps, ctl)
   type(particle_state), intent(in) :: ps
   type(run_controls), intent(in) :: ctl
   logical :: same
   integer :: i
   same = allocated(kept%x0) .and. allocated(kept%nl%start) .and. kept%ndim == ctl%ndim &
-         .and. kept%skin == ctl%skin
+         .and. kept%skin == ctl%skin .and. kept%nl%reach == 0.5_dp*kernel_support(ctl%kernel)
   if (same) same = size(kept%h0) == ps%n .and. all(shape(kept%planes) == shape(ctl%planes))
   if (same) same = all(kept%planes == ctl%planes)
   if (same) then
@@ -72,6 +74,7 @@ contains
   endif
   if (.not. same .and. allocated(kept%nl%start)) deallocate(kept%nl%start, kept%nl%count)
   kept%nl%skin = ctl%skin
+  kept%nl%reach = 0.5_dp*kernel_support(ctl%kernel)
  end subroutine take_kept
 
  !> Remember the reference the kept list was built for (the state's x0, h0 after the call).
@@ -127,9 +130,9 @@ contains
    call kick(ps, ctl, mt, dtu, hs)
    if (ctl%smoothing_alpha > 0.0_dp) then
     call pair_rule_setup(ps, ctl, mt, kept%gl, rule, heff)     ! not across cracks
-    call conservative_smoothing(ps%n, ctl%ndim, size(ps%s, 2), ctl%smoothing_alpha, ps%x, &
-                                ps%m, ps%rho, ps%h, ps%mat, kept%nl%start, kept%nl%list, kept%gl, ps%v, &
-                                ps%e, ps%s, rule)
+    call conservative_smoothing(kernel_choice(ctl%kernel, ctl%ndim), ps%n, size(ps%s, 2), &
+                                ctl%smoothing_alpha, ps%x, ps%m, ps%rho, ps%h, ps%mat, &
+                                kept%nl%start, kept%nl%list, kept%gl, ps%v, ps%e, ps%s, rule)
    endif
    if (planes) call enforce_planes(ctl%planes, tnew, ps%n, ps%x, ps%v, ps%a)
    t = tnew

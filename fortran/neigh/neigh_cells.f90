@@ -1,8 +1,9 @@
 !> Neighbour search with a uniform cell list: O(N), variable h, OpenMP, gather.
 !!
 !! Particles i and j are neighbours when |x_i - x_j| < f (h_i + h_j), i.e.
-!! inside the support 2 h_ij of the symmetrised kernel, h_ij = (h_i + h_j)/2
-!! (f = 1, or 1 + skin for a reusable list).  The list is symmetric, so every
+!! inside the support R h_ij of the symmetrised kernel, h_ij = (h_i + h_j)/2, for
+!! f = R/2 (the kernel's reach: 1 for the cubic and Wendland kernels, 3/2 for the
+!! quintic), or (R/2)(1 + skin) for a reusable list.  The list is symmetric, so every
 !! pair force is antisymmetric.  Cells are sized by the mean h (a particle
 !! scans the cells within its own reach, about 5 per axis), not the largest, so
 !! one large debris particle does not slow everybody down:
@@ -16,17 +17,18 @@
 !! before it is filled, so no neighbour is ever dropped and there is no cap on
 !! neighbour counts.
 !!
-!! A `neighbour_list` is reused over several steps: built with f = 1 + skin
+!! A `neighbour_list` is reused over several steps: built with f = reach (1 + skin)
 !! from the reference positions x0 and lengths h0 (caller-owned state, so that
-!! a restarted run rebuilds exactly the list it had), it stays valid while
-!! every particle satisfies |x_i - x0_i - c| + (h_i - h0_i) <= skin h0_i for one
-!! common displacement c (then no pair closer than h_i + h_j can be missing: a pair
-!! outside the list was (1 + skin)(h0_i + h0_j) apart, and x_i - x_j moved by at most
+!! a restarted run rebuilds exactly the list it had), it stays valid while every
+!! particle satisfies |x_i - x0_i - c| + reach (h_i - h0_i) <= skin reach h0_i for one
+!! common displacement c (then no pair closer than reach (h_i + h_j) can be missing: a pair
+!! outside the list was reach (1 + skin)(h0_i + h0_j) apart, and x_i - x_j moved by at most
 !! |x_i - x0_i - c| + |x_j - x0_j - c|).  Two c are tried: 0, which suits particles of
 !! unequal h where the fast ones have the large h (a shock tube), and the midrange of the
 !! displacements, so that a body that moves as a whole, or two that move against each
 !! other, use the whole skin of the pair before the list is rebuilt.  With boundary planes
-!! only c = 0 (a ghost moves as the mirror image of its source).  The pair loops skip candidates outside the support.
+!! only c = 0 (a ghost moves as the mirror image of its source).  The pair loops skip
+!! candidates outside the support.
 module neigh_cells
  use sph_kinds, only: dp, i8, min_parallel
  use bnd_ghosts, only: ghost_list, make_ghosts, ghost_positions, max_planes, plane_none, &
@@ -37,7 +39,9 @@ module neigh_cells
 
  !> A reusable neighbour list (its reference positions are kept by the caller).
  type, public :: neighbour_list
-  real(dp) :: skin = 0.15_dp             !< extra reach, relative to h
+  real(dp) :: skin = 0.15_dp             !< extra reach, relative to the support
+  real(dp) :: reach = 1.0_dp             !< the kernel's support radius R/2: pairs closer
+                                         !< than reach (h_i + h_j) interact
   integer(i8), allocatable :: start(:)   !< neighbours of i: list(start(i):start(i+1)-1)
   integer, allocatable :: list(:)
   integer, allocatable :: count(:)
@@ -79,47 +83,51 @@ contains
   real(dp), intent(in) :: planes(4, max_planes), t
   type(ghost_list), intent(inout) :: gl
   real(dp), allocatable :: xe(:,:), he(:)
+  real(dp) :: f
   logical :: valid
   integer :: nt
 
   valid = h0(1) > 0.0_dp .and. .not. moving_planes(planes)
-  if (valid) valid = covered(n, x, h, x0, h0, nl%skin, [0.0_dp, 0.0_dp, 0.0_dp])
+  if (valid) valid = covered(n, x, h, x0, h0, nl%skin, nl%reach, [0.0_dp, 0.0_dp, 0.0_dp])
   if (h0(1) > 0.0_dp .and. .not. valid .and. all(nint(planes(1,:)) == plane_none)) &
-   valid = covered(n, x, h, x0, h0, nl%skin, common_displacement(n, ndim, x, x0))
+   valid = covered(n, x, h, x0, h0, nl%skin, nl%reach, common_displacement(n, ndim, x, x0))
   if (valid .and. allocated(nl%start)) return
   if (.not. valid) then
    x0 = x
    h0 = h
   endif
-  call make_ghosts(planes, t, n, x0, h0, 1.0_dp + nl%skin, gl)
+  f = nl%reach*(1.0_dp + nl%skin)
+  call make_ghosts(planes, t, n, x0, h0, f, gl)
   nt = n + gl%n
   if (allocated(nl%start)) then
    if (size(nl%start) /= nt + 1) deallocate(nl%start, nl%count)
   endif
   if (.not. allocated(nl%start)) allocate(nl%start(nt+1), nl%count(nt))
   if (gl%n == 0) then
-   call build_neighbours(n, ndim, x0, h0, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+   call build_neighbours(n, ndim, x0, h0, f, nl%start, nl%list, nl%count)
   else
    allocate(xe(3,nt), he(nt))
    call ghost_positions(gl, n, x0, xe)
    he(1:n) = h0
    he(n+1:nt) = h0(gl%src)
-   call build_neighbours(nt, ndim, xe, he, 1.0_dp + nl%skin, nl%start, nl%list, nl%count)
+   call build_neighbours(nt, ndim, xe, he, f, nl%start, nl%list, nl%count)
   endif
   nl%builds = nl%builds + 1
  end subroutine update_neighbours
 
  !> Whether every particle is still covered by the list of reference (x0, h0) and skin:
- !! |x - x0 - c| + (h - h0) <= skin h0 for the common displacement c [cm].
- logical function covered(n, x, h, x0, h0, skin, c)
+ !! |x - x0 - c| + reach (h - h0) <= skin reach h0 for the common displacement c [cm].
+ logical function covered(n, x, h, x0, h0, skin, reach, c)
   integer, intent(in) :: n
   real(dp), intent(in) :: x(3,n), h(n), x0(3,n), h0(n), skin, c(3)
+  real(dp), intent(in) :: reach      !< the kernel's support radius R/2 (see the header)
   integer :: i
   covered = .true.
   !$omp parallel do default(none) schedule(static) reduction(.and.:covered) &
-  !$omp if(n >= min_parallel) shared(c, h, h0, n, skin, x, x0)
+  !$omp if(n >= min_parallel) shared(c, h, h0, n, reach, skin, x, x0)
   do i = 1, n
-   covered = covered .and. norm2(x(:,i) - x0(:,i) - c) + (h(i) - h0(i)) <= skin*h0(i)
+   covered = covered .and. norm2(x(:,i) - x0(:,i) - c) + reach*(h(i) - h0(i)) <= &
+                           skin*reach*h0(i)
   enddo
   !$omp end parallel do
  end function covered

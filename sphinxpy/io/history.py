@@ -5,7 +5,8 @@
 restart of it) began [s], mass [g], momentum [g cm/us], kinetic, internal, package (e.g.
 the gravitational potential energy that a package declares as ``extra_energy``) and total
 energy [g cm^2/us^2], the relative drift of the total energy since t = 0 (the energy of
-removed particles counted in), the mass [g] and energy [g cm^2/us^2] removed so far with
+removed particles counted in), the watchdog's latest warning (empty while the run is well;
+sphinxpy/run/watchdog.py), the mass [g] and energy [g cm^2/us^2] removed so far with
 particles that left the domain (deck ``domain leave = remove``), then the kinetic
 and internal energy of each material [g cm^2/us^2] (``kinetic_<label>``,
 ``internal_<label>``).
@@ -40,8 +41,8 @@ __all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "histo
            "column_unit", "write_units", "UNITS_FILE"]
 
 HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "particles", "wall", "mass", "px", "py", "pz",
-                   "kinetic", "internal", "package", "total", "energy_drift", "removed_mass",
-                   "removed_energy")
+                   "kinetic", "internal", "package", "total", "energy_drift", "watchdog",
+                   "removed_mass", "removed_energy")
 _SUMS = ("mass", "px", "py", "pz", "kinetic", "internal", "package", "total")
 _REMOVED = ("removed_mass", "removed_energy")
 _TRACER_BASE = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
@@ -52,6 +53,7 @@ _ENERGY = "g cm^2/us^2"
 _UNITS = {"t": "us", "step": "1", "dt": "us", "limiter": "", "particles": "1", "wall": "s",
           "mass": "g", "px": "g cm/us", "py": "g cm/us", "pz": "g cm/us", "kinetic": _ENERGY,
           "internal": _ENERGY, "package": _ENERGY, "total": _ENERGY, "energy_drift": "1",
+          "watchdog": "",
           "tracer": "", "id": "1", "x": "cm", "y": "cm", "z": "cm", "vx": "cm/us",
           "vy": "cm/us", "vz": "cm/us", "rho": "g/cm^3", "p": "Mbar", "e": "cm^2/us^2",
           "eps_p": "1", "temperature": "K", "removed_mass": "g", "removed_energy": _ENERGY,
@@ -101,10 +103,11 @@ def history_row(sim, t: float, values: dict, step: int, wall: float) -> list:
     ref = sim.reference["total"]
     kept = sums["total"] + sums["removed_energy"]
     drift = (kept - ref) / abs(ref) if ref else kept
+    note = sim.watchdog.note if getattr(sim, "watchdog", None) is not None else ""
     per_material = [f"{v:.15g}" for pair in zip(values["kinetic"], values["internal"])
                     for v in pair]
     return ([f"{t:.15g}", step, f"{st.dt:.6g}", sim.limiter, st.n, f"{wall:.3f}"]
-            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"]
+            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}", note]
             + [f"{sums[k]:.15g}" for k in _REMOVED] + per_material)
 
 

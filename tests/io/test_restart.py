@@ -427,21 +427,26 @@ def test_documentation_covers_the_file(tmp_path, started):
 # ---------------------------------------------------------------- version 1
 
 V1 = Path(__file__).resolve().parents[1] / "data"
-FLYER_TOL = 1e-2    # of a field's size: the flyer's numerics changed since 0.1.0 (see below)
 
 
-@pytest.mark.parametrize("name, bitwise", [("restart_v1_sod.h5", True),
-                                           ("restart_v1_flyer_jc.h5", False)])
-def test_version_1_files_continue(name, bitwise):
+#: Largest relative difference of a continued version-1 run from an uninterrupted one: 0 (bit
+#: for bit) unless the numerics of the file's deck changed since it was written
+#: (docs/numerics-changes.md): the Sod deck's summation density (one pair kernel) moved by
+#: round-off; the moving flyer's neighbour list is rebuilt at other steps since the
+#: common-displacement skin criterion, so its list reference (x0, h0) differs and the
+#: physical fields agree to round-off; and since the pair-volume form of the SPH equations
+#: today's first half of the flyer's run differs from 0.1.0's at the shock (measured: x 4.0e-6,
+#: v 2.7e-4, rho 2.6e-5, e 4.8e-3, S 7.2e-3 of their sizes), so 1e-2 there (a field misread
+#: gives order 1).
+V1_TOLERANCE = {"restart_v1_sod.h5": 1e-12, "restart_v1_flyer_jc.h5": 1e-2}
+
+
+@pytest.mark.parametrize("name", sorted(V1_TOLERANCE))
+def test_version_1_files_continue(name):
     """A file written by sphinxpy 0.1.0 before the refactor (format 1: no ids, EOS table only)
     is read, and the run continued from it equals an uninterrupted run of the same deck to
-    the stop time (which also stopped at the checkpoint's time).  Bit for bit where the
-    neighbour list was rebuilt at the same steps by 0.1.0 and today; the moving flyer's list is
-    rebuilt at other steps since the common-displacement skin criterion (docs/numerics-changes.md),
-    so its list reference (x0, h0) differs; and since the pair-volume form of the SPH equations
-    (docs/numerics-changes.md) today's first half of the run differs from 0.1.0's at the shock
-    (measured: x 4.0e-6, v 2.7e-4, rho 2.6e-5, e 4.8e-3, S 7.2e-3 of their sizes), so the
-    physical fields agree to FLYER_TOL = 1e-2 of their size (a field misread gives order 1)."""
+    the stop time (which also stopped at the checkpoint's time), to V1_TOLERANCE of each
+    field's size (the flyer's list reference x0, h0 aside)."""
     data = read_restart(V1 / name)
     assert data.format_version == 1
     assert np.array_equal(data.arrays["id"], np.arange(data.n_particles))
@@ -450,14 +455,19 @@ def test_version_1_files_continue(name, bitwise):
     restore(continued, data)
     stop = deck.section("time")["stop"]
     continued.advance_to(stop)
-    reference = simulate(deck, data.time)
+    # the reference starts with the file's masses: 0.1.0 did not scale them to the kernel's
+    # lattice sum under summation density (docs/numerics-changes.md, default kernel entry)
+    reference = Simulation(deck)
+    reference.state.m[:] = data.arrays["m"]
+    reference.start()
+    reference.advance_to(data.time)
     reference.advance_to(stop)
     assert continued.state.step == reference.state.step
+    tol = V1_TOLERANCE[name]
     for key, arr in reference.state.arrays(kept_only=True).items():
         got = getattr(continued.state, key)
-        if bitwise:
+        if tol == 0.0 or arr.dtype.kind != "f":
             assert np.array_equal(arr, got), f"{name}: {key} differs"
-        elif key not in ("x0", "h0"):
-            error = np.abs(arr - got).max() / max(np.abs(arr).max(), 1e-300)
-            assert error <= FLYER_TOL, (f"{name}: {key} differs by {error:.2e} of its size "
-                                        f"(tol {FLYER_TOL})")
+        elif not (name == "restart_v1_flyer_jc.h5" and key in ("x0", "h0")):
+            err = np.abs(got - arr).max() / max(np.abs(arr).max(), 1e-300)
+            assert err <= tol, f"{name}: {key} differs by {err:.2e} (tolerance {tol:.0e})"

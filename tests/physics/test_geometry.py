@@ -42,8 +42,9 @@ def simulation(density="summation", alpha=1.0, beta=2.0, dx=0.05, pressure=1e-3,
     (dict(geometry="1d-spherical", extra="", lower="0.0", upper="1.0"), 2.0 * 4.0 * np.pi / 3.0),
 ])
 def test_ring_and_shell_masses_are_density_times_volume(geometry, exact):
-    """The particles' masses add up to density x the volume of the solid of revolution."""
-    total = float(simulation(**geometry).state.m.sum())
+    """The particles' masses add up to density x the volume of the solid of revolution (with
+    continuity density: summation density scales them to the kernel's lattice sum)."""
+    total = float(simulation("continuity", **geometry).state.m.sum())
     assert abs(total / exact - 1.0) < 1e-3, f"mass {total:.6g}, exact {exact:.6g} (tolerance 0.1%)"
 
 
@@ -67,6 +68,7 @@ def test_uniformly_compressed_cylinder_stays_uniform_at_the_axis():
     sim = simulation(alpha=0.0, beta=0.0, **RZ)
     st, rate, t = sim.state, 0.1, 2.0
     st.v[:, 1] = -rate * st.x[:, 1]
+    sim.start()              # derivatives, and the watchdog's reference, of the moving state
     sim.advance_to(t)
     st = sim.state
     exact = 2.0 / (1.0 - rate * t) ** 2

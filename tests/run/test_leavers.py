@@ -39,16 +39,19 @@ def test_removed_particles_are_booked():
     plus removed equal the initial ones (energy to 1e-4, the run's own drift)."""
     sim = simulation("leave = remove")
     start = diagnostics(sim.state)
+    debris = float(sim.state.m[sim.state.body == 1].sum())     # rho V over the lattice sum
     sim.advance_to(0.4)
     st, now = sim.state, diagnostics(sim.state)
     assert st.t == pytest.approx(0.4)
     assert st.n == 50, f"{st.n} particles left, expected the 50 of the slab"
     mass = now["mass"] + sim.removed("mass")
-    assert abs(sim.removed("mass") - 0.05) < 1e-12, f"removed mass {sim.removed('mass')}, 0.05"
+    assert abs(sim.removed("mass") - debris) < 1e-15, \
+        f"removed mass {sim.removed('mass')}, the debris' {debris}"
+    assert abs(debris / 0.05 - 1.0) < 0.02, f"debris mass {debris}, rho V = 0.05"
     assert abs(mass - start["mass"]) < 1e-12 * start["mass"], f"mass {mass} vs {start['mass']}"
     drift = (now["total"] + sim.removed("energy")) / start["total"] - 1.0
     assert abs(drift) < 1e-4, f"energy drift with the removed energy {drift:.2e} (tolerance 1e-4)"
-    assert sim.removed("energy") > 0.4 * 0.5 * 0.05, \
+    assert sim.removed("energy") > 0.4 * 0.5 * debris, \
         f"removed energy {sim.removed('energy'):.3g} below the debris' kinetic energy"
 
 
