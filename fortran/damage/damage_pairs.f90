@@ -13,6 +13,7 @@
 !! a ghost partner is seen (bit a - 1: reflected along axis a).  The rule is symmetric in i
 !! and j and uses the same bits on both sides, so the pair sums stay antisymmetric.
 !! The pass without pressures (pass 1) calls it with psum = +huge: only exclusion and bonds cut.
+!! Pairs of particles of bodies in contact (fortran/contact/contact.f90) are cut always.
 module damage_pairs
  use sph_kinds, only: dp, i8
  use sph_codes, only: damage_separation_none, damage_separation_pressure_sum, &
@@ -20,6 +21,7 @@ module damage_pairs
                       code_damage_bonds, bond_stress
  use sph_state, only: particle_state, run_controls, material_table
  use bnd_ghosts, only: ghost_list
+ use contact, only: contact_rule, contact_setup, contact_pair
  implicit none
  private
  public :: pair_rule_setup, pair_cut, separated, bond_entry, h_reduction_factor
@@ -35,6 +37,7 @@ module damage_pairs
   real(dp), allocatable :: sbond(:)    !< bond strength [Mbar] of columns (huge: unbreakable)
   integer(i8), pointer, contiguous :: bstart(:) => null()  !< offsets of the bond lists (n + 1)
   integer(i8), pointer, contiguous :: bond(:) => null()    !< bond entries
+  type(contact_rule) :: contact        !< pairs of bodies in contact
  end type pair_rule
 
 contains
@@ -52,6 +55,7 @@ contains
   logical :: with_sep
 
   allocate(heff(1))
+  call contact_setup(ps, ctl, gl, rule%contact)
   if (.not. ctl%has_damage) return
   with_sep = ctl%damage_separation == damage_separation_pressure_sum .or. &
              ctl%damage_separation == damage_separation_exclude
@@ -93,15 +97,16 @@ contains
   h_reduction_factor = 1.0_dp - 0.2_dp*min(max(d, 0.0_dp), 1.0_dp)
  end function h_reduction_factor
 
- !> Whether the pair (i, j) leaves the sums: its bond is broken, or the separation rule of
- !! its damages and pressure sum psum = p_i + p_j [Mbar] cuts it.
+ !> Whether the pair (i, j) leaves the sums: its bodies are in contact, its bond is broken, or
+ !! the separation rule of its damages and pressure sum psum = p_i + p_j [Mbar] cuts it.
  pure logical function pair_cut(rule, i, j, psum)
   type(pair_rule), intent(in) :: rule
   integer, intent(in) :: i, j
   real(dp), intent(in) :: psum
   integer(i8) :: at
   pair_cut = .false.
-  if (.not. rule%active) return
+  if (rule%contact%active) pair_cut = contact_pair(rule%contact, i, j) > 0.0_dp
+  if (pair_cut .or. .not. rule%active) return
   pair_cut = separated(rule%separation, rule%dmg(i), rule%dmg(j), psum)
   if (pair_cut .or. .not. rule%bonds) return
   at = bond_entry(rule, i, rule%key(j))

@@ -7,18 +7,18 @@
 
 !> Every time derivative of the state (one evaluation) and the next dt.
 subroutine derivatives(&
-   n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat, id, &
-   x, v, e, rho, h, m, mat, body, &
-   a, dedt, drhodt, dhdt, x0, h0, p, cs, &
-   divv, curlv, vsig, nneigh, s, dsdt, eps_p, epsdot_p, &
-   w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, flaws_start, &
-   flaws, bonds_start, bonds, mls_order, method_id, eos_id, eos_par, strength_id, &
-   strength_par, damage_id, damage_par, ctl_real, ctl_int, dt, limiter, bad, &
-   failed_check)
+   n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, n_contact, nmat, &
+   id, x, v, e, rho, h, m, mat, &
+   body, a, dedt, drhodt, dhdt, x0, h0, p, &
+   cs, divv, curlv, vsig, nneigh, s, dsdt, eps_p, &
+   epsdot_p, w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, &
+   flaws_start, flaws, bonds_start, bonds, mls_order, contact_size, contact_modulus, contact_energy, &
+   contact_rate, method_id, eos_id, eos_par, strength_id, strength_par, damage_id, damage_par, &
+   ctl_real, ctl_int, dt, limiter, bad, failed_check)
  use sph_state, only: particle_state, run_controls, material_table, bind_controls
  use step_driver, only: step_derivatives_and_dt
  implicit none
- integer, intent(in) :: n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat
+ integer, intent(in) :: n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, n_contact, nmat
  integer(kind=8), intent(inout), target :: id(n)   ! [1]
  double precision, intent(inout), target :: x(3,n)   ! [cm]
  double precision, intent(inout), target :: v(3,n)   ! [cm/us]
@@ -56,6 +56,10 @@ subroutine derivatives(&
  integer(kind=8), intent(inout), target :: bonds_start(n_damage+1)
  integer(kind=8), intent(inout), target :: bonds(nv_bonds)
  integer, intent(inout), target :: mls_order(n_mls)   ! [1]
+ double precision, intent(inout), target :: contact_size(n_contact)   ! [cm]
+ double precision, intent(inout), target :: contact_modulus(n_contact)   ! [Mbar]
+ double precision, intent(inout), target :: contact_energy(n_contact)   ! [Mbar*cm^3]
+ double precision, intent(inout), target :: contact_rate(n_contact)   ! [1/us]
  integer, intent(in), target :: method_id(nmat)
  integer, intent(in), target :: eos_id(nmat)
  double precision, intent(in), target :: eos_par(10,nmat)
@@ -63,8 +67,8 @@ subroutine derivatives(&
  double precision, intent(in), target :: strength_par(15,nmat)
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
- double precision, intent(in) :: ctl_real(38)
- integer, intent(in) :: ctl_int(18)
+ double precision, intent(in) :: ctl_real(294)
+ integer, intent(in) :: ctl_int(19)
  double precision, intent(out) :: dt
  integer, intent(out) :: limiter, bad, failed_check
  !f2py threadsafe
@@ -74,6 +78,7 @@ subroutine derivatives(&
  !f2py integer, intent(hide), depend(flaws) :: nv_flaws = len(flaws)
  !f2py integer, intent(hide), depend(bonds) :: nv_bonds = len(bonds)
  !f2py integer, intent(hide), depend(mls_order) :: n_mls = len(mls_order)
+ !f2py integer, intent(hide), depend(contact_size) :: n_contact = len(contact_size)
  !f2py integer, intent(hide), depend(method_id) :: nmat = len(method_id)
  type(particle_state) :: ps
  type(run_controls) :: ctl
@@ -116,6 +121,10 @@ subroutine derivatives(&
  ps%bonds_start => bonds_start
  ps%bonds => bonds
  ps%mls_order => mls_order
+ ps%contact_size => contact_size
+ ps%contact_modulus => contact_modulus
+ ps%contact_energy => contact_energy
+ ps%contact_rate => contact_rate
  mt%method_id => method_id
  mt%eos_id => eos_id
  mt%eos_par => eos_par
@@ -130,18 +139,19 @@ end subroutine derivatives
 
 !> Leapfrog steps from t to t_end (at most max_steps); new t, next dt, status.
 subroutine advance(&
-   n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat, id, &
-   x, v, e, rho, h, m, mat, body, &
-   a, dedt, drhodt, dhdt, x0, h0, p, cs, &
-   divv, curlv, vsig, nneigh, s, dsdt, eps_p, epsdot_p, &
-   w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, flaws_start, &
-   flaws, bonds_start, bonds, mls_order, method_id, eos_id, eos_par, strength_id, &
-   strength_par, damage_id, damage_par, ctl_real, ctl_int, t, t_end, dt, &
-   max_steps, nsteps, status, bad, failed_check, limiter, builds)
+   n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, n_contact, nmat, &
+   id, x, v, e, rho, h, m, mat, &
+   body, a, dedt, drhodt, dhdt, x0, h0, p, &
+   cs, divv, curlv, vsig, nneigh, s, dsdt, eps_p, &
+   epsdot_p, w_p, dcbrt, dcbrtdt, n_active, n_load, n_flaws, sigma1, &
+   flaws_start, flaws, bonds_start, bonds, mls_order, contact_size, contact_modulus, contact_energy, &
+   contact_rate, method_id, eos_id, eos_par, strength_id, strength_par, damage_id, damage_par, &
+   ctl_real, ctl_int, t, t_end, dt, max_steps, nsteps, status, &
+   bad, failed_check, limiter, builds)
  use sph_state, only: particle_state, run_controls, material_table, bind_controls
  use step_driver, only: step_advance => advance
  implicit none
- integer, intent(in) :: n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, nmat
+ integer, intent(in) :: n, n_strength, n_damage, nv_flaws, nv_bonds, n_mls, n_contact, nmat
  integer(kind=8), intent(inout), target :: id(n)   ! [1]
  double precision, intent(inout), target :: x(3,n)   ! [cm]
  double precision, intent(inout), target :: v(3,n)   ! [cm/us]
@@ -179,6 +189,10 @@ subroutine advance(&
  integer(kind=8), intent(inout), target :: bonds_start(n_damage+1)
  integer(kind=8), intent(inout), target :: bonds(nv_bonds)
  integer, intent(inout), target :: mls_order(n_mls)   ! [1]
+ double precision, intent(inout), target :: contact_size(n_contact)   ! [cm]
+ double precision, intent(inout), target :: contact_modulus(n_contact)   ! [Mbar]
+ double precision, intent(inout), target :: contact_energy(n_contact)   ! [Mbar*cm^3]
+ double precision, intent(inout), target :: contact_rate(n_contact)   ! [1/us]
  integer, intent(in), target :: method_id(nmat)
  integer, intent(in), target :: eos_id(nmat)
  double precision, intent(in), target :: eos_par(10,nmat)
@@ -186,8 +200,8 @@ subroutine advance(&
  double precision, intent(in), target :: strength_par(15,nmat)
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
- double precision, intent(in) :: ctl_real(38)
- integer, intent(in) :: ctl_int(18)
+ double precision, intent(in) :: ctl_real(294)
+ integer, intent(in) :: ctl_int(19)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt
  double precision, intent(in) :: t_end
@@ -200,6 +214,7 @@ subroutine advance(&
  !f2py integer, intent(hide), depend(flaws) :: nv_flaws = len(flaws)
  !f2py integer, intent(hide), depend(bonds) :: nv_bonds = len(bonds)
  !f2py integer, intent(hide), depend(mls_order) :: n_mls = len(mls_order)
+ !f2py integer, intent(hide), depend(contact_size) :: n_contact = len(contact_size)
  !f2py integer, intent(hide), depend(method_id) :: nmat = len(method_id)
  type(particle_state) :: ps
  type(run_controls) :: ctl
@@ -242,6 +257,10 @@ subroutine advance(&
  ps%bonds_start => bonds_start
  ps%bonds => bonds
  ps%mls_order => mls_order
+ ps%contact_size => contact_size
+ ps%contact_modulus => contact_modulus
+ ps%contact_energy => contact_energy
+ ps%contact_rate => contact_rate
  mt%method_id => method_id
  mt%eos_id => eos_id
  mt%eos_par => eos_par

@@ -131,7 +131,8 @@ module sph_codes
  integer, parameter :: vote_courant = 1
  integer, parameter :: vote_acceleration = 2
  integer, parameter :: vote_damage = 3
- integer, parameter :: n_votes = 3
+ integer, parameter :: vote_contact = 4
+ integer, parameter :: n_votes = 4
  ! per-particle checks (0: the particle is fine)
  integer, parameter :: check_x = 1   !< x finite
  integer, parameter :: check_v = 2   !< v finite

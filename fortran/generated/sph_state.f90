@@ -51,6 +51,10 @@ module sph_state
   integer(i8), pointer, contiguous :: bonds_start(:) => null()   !< offsets of bonds
   integer(i8), pointer, contiguous :: bonds(:) => null()   !< bonds: (8 partner id + image) * 2 + broken, ascending (image: the reflections of a ghost partner, one bit per axis)
   integer, pointer, contiguous :: mls_order(:) => null()   !< mls: MLS basis order the particle got (2, 1; 0 = the Shepard fallback; -1 = its material uses SPH)
+  real(dp), pointer, contiguous :: contact_size(:) => null()   !< contact: contact size s_i: (m/rho)^(1/d) at set-up, at most the distance to the nearest particle of a body in contact
+  real(dp), pointer, contiguous :: contact_modulus(:) => null()   !< contact: bulk modulus rho c^2 at set-up, the scale of the penalty stiffness
+  real(dp), pointer, contiguous :: contact_energy(:) => null()   !< contact: half the penalty potential energy of the particle's contact pairs
+  real(dp), pointer, contiguous :: contact_rate(:) => null()   !< contact: contact frequency sqrt(sum_j dF_ij/d delta / m_i) of the time-step vote
  end type particle_state
 
  !> The run's settings (one component per package control) and active packages.
@@ -69,6 +73,7 @@ module sph_state
   real(dp) :: crack_speed = 0.0_dp   !< crack growth speed over the sound speed (eq. 21)
   real(dp) :: damage_max_change = 0.0_dp   !< largest change of D^(1/3) per step
   real(dp) :: gravity(3) = 0.0_dp   !< gravitational acceleration g [cm/us^2]
+  real(dp) :: contact_table(256) = 0.0_dp   !< penalty stiffness factor of every body pair (0: ordinary sums), 16 x 16
   integer :: method = 0   !< the deck's method
   integer :: mls_order = 0   !< MLS basis order: 1 linear, 2 quadratic
   integer :: ndim = 0   !< number of space dimensions
@@ -87,6 +92,7 @@ module sph_state
   logical :: has_strength = .false.   !< package strength is active
   logical :: has_damage = .false.   !< package damage is active
   logical :: has_mls = .false.   !< package mls is active
+  logical :: has_contact = .false.   !< package contact is active
  end type run_controls
 
  !> Per material and family: the model code and (for families with constants) its slots.
@@ -133,6 +139,7 @@ contains
   ctl%crack_speed = ctl_real(34)
   ctl%damage_max_change = ctl_real(35)
   ctl%gravity = ctl_real(36:38)
+  ctl%contact_table = ctl_real(39:294)
   ctl%method = ctl_int(1)
   ctl%mls_order = ctl_int(2)
   ctl%ndim = ctl_int(3)
@@ -151,6 +158,7 @@ contains
   ctl%has_strength = ctl_int(16) /= 0
   ctl%has_damage = ctl_int(17) /= 0
   ctl%has_mls = ctl_int(18) /= 0
+  ctl%has_contact = ctl_int(19) /= 0
  end subroutine bind_controls
 
  !> The first failed check of particle i (0: every declared check passes).

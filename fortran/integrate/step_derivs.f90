@@ -10,7 +10,7 @@
 !!                      act), then the artificial stress R_i
 !!   4 pass 2           bonds that break; accelerations and heating (eqs. 8, 10; 32; 31),
 !!                      viscosity; pairs cut by damage or broken bonds leave every pair pass
-!!   5 after the pairs  dS/dt (eq. 12; damaged shear modulus), dh/dt
+!!   5 after the pairs  penalty contact forces, dS/dt (eq. 12; damaged shear modulus), dh/dt
 !! Optional packages are called only when active (ctl%has_<package> or their control), so a
 !! deck that does not ask for them pays nothing.  The state is owned by the caller.
 module step_derivs
@@ -31,6 +31,7 @@ module step_derivs
  use eos, only: eos_update
  use strength, only: stress_rates, longitudinal_speed
  use ext_gravity, only: add_gravity
+ use contact, only: contact_forces
  use damage_pairs, only: pair_rule, pair_rule_setup
  use damage_step, only: damage_state, damage_shear
  use damage_bonds, only: break_bonds
@@ -140,6 +141,8 @@ contains
                                           ps%e, ps%s, gradv, ps%dsdt)
   if (ctl%has_damage .and. ctl%has_strength .and. &
       ctl%damage_coupling == damage_coupling_yield_shear) call damage_shear(ps, mt, gradv)
+  if (ctl%has_contact) call contact_forces(ps%n, ctl%ndim, rule%contact, cache%hot, nl%start, &
+                                          nl%list, ps%a, ps%contact_energy, ps%contact_rate)
   if (any(ctl%gravity /= 0.0_dp)) call add_gravity(ps%n, ctl%gravity, ps%a)
   if (ctl%h_mode == h_mode_rate) then
    ps%dhdt = (ps%h/ctl%ndim)*ps%divv

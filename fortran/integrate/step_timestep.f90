@@ -11,6 +11,7 @@ module step_timestep
  use sph_codes, only: vote_courant, vote_acceleration, vote_damage, check_domain
  use sph_state, only: particle_state, run_controls, state_check
  use damage_point, only: damage_top
+ use contact, only: contact_vote
  implicit none
  private
  public :: timestep, first_bad
@@ -39,6 +40,7 @@ contains
   limiter = vote_courant
   if (dta < dtc) limiter = vote_acceleration
   dt = ctl%cfl*min(dtc, dta)
+  if (ctl%has_contact) call contact_vote(ps, ctl, dt, limiter)
   if (.not. ctl%has_damage) return
   dtd = huge(1.0_dp)
   !$omp parallel do default(none) schedule(static) reduction(min:dtd) if(ps%n >= min_parallel) &

@@ -7,8 +7,8 @@ and the generated Fortran binding (:mod:`sphinxpy.physics.codegen`) follow from 
 arguments of the generated binding).  A new package adds one line here.
 """
 
-from sphinxpy.physics import (artificial_stress, boundary, damage, eos, gravity, hydro,
-                              method, smoothing, strength, viscosity)
+from sphinxpy.physics import (artificial_stress, boundary, contact, damage, eos, gravity,
+                              hydro, method, smoothing, strength, viscosity)
 from sphinxpy.physics.registry import Layout
 
 PACKAGES = (
@@ -23,6 +23,7 @@ PACKAGES = (
     damage.PACKAGE,
     method.MLS,
     gravity.PACKAGE,
+    contact.PACKAGE,
 )
 
 
