@@ -1,0 +1,139 @@
+"""The contact package (sphinxpy/physics/contact.py, fortran/contact/contact.f90): the deck's
+per-pair table and its errors, force-free touching bodies, the time-step vote, bitwise thread
+independence and restarts."""
+
+import numpy as np
+import pytest
+
+from sphinxpy import core
+from sphinxpy.deck import parse_deck_text
+from sphinxpy.errors import DeckError
+from sphinxpy.physics import contact
+from sphinxpy.run import Simulation
+
+from helpers import DECKS, assert_states_equal
+
+DISCS = """title  touching discs
+geometry 2d
+time stop = 0.5  cfl = 0.3
+hydro density = continuity  smoothing = rate
+resolution dx = 0.01
+material al  preset = al6061t6  eos = gruneisen  strength = epp
+body sphere  material = al  center = -0.1 0  radius = 0.1  energy = 0
+body sphere  material = al  center = 0.1 0  radius = 0.1  energy = 0  lattice = {lattice}
+body box     material = al  lower = -0.1 0.1  upper = 0.1 0.2  energy = 0
+{contact}
+output every = 0.5
+"""
+
+
+def discs(contact_lines="contact model = penalty", lattice="cubic", overrides=()):
+    text = DISCS.format(contact=contact_lines, lattice=lattice)
+    return parse_deck_text(text, filename="discs.deck", overrides=list(overrides))
+
+
+def test_pair_table_default_and_per_pair_statements():
+    """A statement without bodies sets every pair, later per-pair statements override theirs
+    (symmetrically); the diagonal (a body with itself) is never in contact."""
+    deck = discs("contact model = penalty  stiffness = 2\n"
+                 "contact bodies = 1 3  model = none\n"
+                 "contact bodies = 3 2  stiffness = 0.5")
+    t = contact.pair_table(deck)
+    assert t[0, 1] == t[1, 0] == 2.0 and t[0, 2] == t[2, 0] == 0.0
+    assert t[1, 2] == t[2, 1] == 0.5 and t[0, 0] == t[1, 1] == 0.0
+    assert t[15, 15] == 2.0, "bodies from 16 on take the default"
+    f = contact.pair_factors(t, np.array([0, 0, 20, 20]), np.array([1, 0, 17, 20]))
+    assert list(f) == [2.0, 0.0, 2.0, 0.0]
+
+
+def test_no_contact_section_or_model_none_keeps_the_package_off():
+    """Without a penalty pair the package is inactive: the ordinary sums, no fields."""
+    for lines in ("", "contact model = none"):
+        sim = Simulation(discs(lines))
+        assert "contact" not in sim.state.layout.active
+
+
+@pytest.mark.parametrize("lines, keyword, line", [
+    ("contact bodies = 1 4", "bodies", 10),
+    ("contact model = penalty\ncontact bodies = 2 2", "bodies", 11),
+    ("contact bodies = 1 2.5", "bodies", 10),
+])
+def test_deck_error_for_a_body_that_does_not_exist(lines, keyword, line):
+    """A body number beyond the deck's bodies (or a pair of one body, or not an integer) is a
+    DeckError naming file, line and keyword."""
+    with pytest.raises(DeckError) as err:
+        Simulation(discs(lines))
+    e = err.value
+    print(f"\n{e}")
+    assert (e.file, e.line, e.keyword) == ("discs.deck", line, keyword), str(e)
+    assert str(e).startswith(f"discs.deck:{line}: contact:")
+
+
+@pytest.mark.parametrize("lattice", ["cubic", "hexagonal", "packed"])
+def test_touching_bodies_start_force_free(lattice):
+    """Three touching bodies at rest, the second on another lattice: no pair of different
+    bodies is closer than its contact distance at set-up, so the first evaluation has no
+    penalty energy, no contact stiffness and the accelerations of the welded run's interior."""
+    sim = Simulation(discs(lattice=lattice))
+    st = sim.state
+    core.derivatives(st, sim.controls, sim.materials)
+    assert "contact" in st.layout.active
+    assert np.all(st.contact_energy == 0.0) and np.all(st.contact_rate == 0.0), \
+        f"initial penalty energy {st.contact_energy.sum():.2e}"
+    size = (st.m / st.rho) ** 0.5
+    reduced = np.mean(st.contact_size < size * (1 - 1e-12))
+    print(f"\n{lattice}: {reduced:.1%} of the particles have a reduced contact size")
+    assert np.all(st.contact_size <= size) and np.all(st.contact_size > 0.3 * size)
+
+
+def test_a_stiff_contact_limits_the_time_step_with_its_own_vote():
+    """At 100 times the materials' stiffness the penalty's vote, `contact`, limits some steps
+    of the fast impact (the Courant limit the others)."""
+    deck = parse_deck_text((DECKS / "contact_impact_2d.deck").read_text(), filename="impact",
+                           overrides=["contact.1.stiffness=100"])
+    sim = Simulation(deck)
+    sim.start()
+    seen = set()
+    for t in np.linspace(0.0, 0.2, 11)[1:]:
+        sim.advance_to(t)
+        seen.add(sim.limiter)
+    assert seen == {"courant", "contact"}, f"limiters seen: {seen}"
+
+
+def _impact_with_threads(nthreads):
+    previous = core.threads()
+    core.set_threads(nthreads)
+    try:
+        deck = parse_deck_text((DECKS / "contact_impact_2d.deck").read_text(),
+                               filename="impact", overrides=["resolution.dx=0.007"])
+        sim = Simulation(deck)
+        sim.start()
+        sim.advance_to(0.08)
+        return sim.state
+    finally:
+        core.set_threads(previous)
+
+
+def test_contact_is_bitwise_independent_of_threads():
+    """The fast impact at dx = 0.007 cm (over 2000 particles: parallel loops), in contact by
+    0.08 us: bitwise the same with 1 and 2 threads."""
+    one, two = _impact_with_threads(1), _impact_with_threads(2)
+    assert one.n >= 2000 and one.contact_energy.sum() > 0.0
+    assert_states_equal(one, two)
+
+
+def test_restart_continues_bitwise(tmp_path):
+    """decks/contact_discs_2d.deck restarted from its 1 us checkpoint (the discs in contact)
+    ends bitwise equal to the uninterrupted run."""
+    from sphinxpy.io import restart
+    text = (DECKS / "contact_discs_2d.deck").read_text()
+    overrides = ["time.stop=2", "output.restart_every=1"]
+    full = Simulation(parse_deck_text(text, filename="discs.deck", overrides=overrides))
+    full.run(tmp_path / "full", progress=False)
+    checkpoint = sorted((tmp_path / "full").glob("restart_*.h5"))[0]
+    data = restart.read_restart(checkpoint)
+    assert data.time == pytest.approx(1.0)
+    resumed = Simulation(parse_deck_text(text, filename="discs.deck", overrides=overrides))
+    restart.restore(resumed, data)
+    resumed.run(tmp_path / "resumed", progress=False, resume=True)
+    assert_states_equal(full.state, resumed.state, "differs after the restart")
