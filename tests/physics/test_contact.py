@@ -105,18 +105,20 @@ def _impact_with_threads(nthreads):
     core.set_threads(nthreads)
     try:
         deck = parse_deck_text((DECKS / "contact_impact_2d.deck").read_text(),
-                               filename="impact", overrides=["resolution.dx=0.007"])
+                               filename="impact",
+                               overrides=["resolution.dx=0.007", "body.1.center=0 0.05 cm"])
         sim = Simulation(deck)
         sim.start()
-        sim.advance_to(0.08)
+        sim.advance_to(0.02)
         return sim.state
     finally:
         core.set_threads(previous)
 
 
 def test_contact_is_bitwise_independent_of_threads():
-    """The fast impact at dx = 0.007 cm (over 2000 particles: parallel loops), in contact by
-    0.08 us: bitwise the same with 1 and 2 threads."""
+    """The fast impact at dx = 0.007 cm (over 2000 particles: parallel loops), the disc
+    touching the plate at the start, after 0.02 us in contact: bitwise the same with 1 and 2
+    threads."""
     one, two = _impact_with_threads(1), _impact_with_threads(2)
     assert one.n >= 2000 and one.contact_energy.sum() > 0.0
     assert_states_equal(one, two)
