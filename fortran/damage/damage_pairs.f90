@@ -29,7 +29,8 @@ module damage_pairs
  !> What the pair rule reads: the separation mode and, per column (particles and ghosts), the
  !! damage, the bond key and the bond strength; the particles' bond lists.
  type, public :: pair_rule
-  logical :: active = .false.          !< some pair may be cut
+  logical :: active = .false.          !< some pair may be cut (damage, bonds or contact)
+  logical :: damage = .false.          !< damage or bonds may cut a pair
   logical :: bonds = .false.           !< bond lists are present
   integer :: separation = damage_separation_none
   real(dp), allocatable :: dmg(:)      !< damage D of columns 1 .. n + ng
@@ -56,18 +57,20 @@ contains
 
   allocate(heff(1))
   call contact_setup(ps, ctl, gl, rule%contact)
+  rule%active = rule%contact%active
   if (.not. ctl%has_damage) return
   with_sep = ctl%damage_separation == damage_separation_pressure_sum .or. &
              ctl%damage_separation == damage_separation_exclude
   rule%bonds = any(mt%damage_id == code_damage_bonds) .and. size(ps%bonds) > 0
-  rule%active = (with_sep .and. any(ps%dcbrt >= 1.0_dp)) .or. rule%bonds
+  rule%damage = (with_sep .and. any(ps%dcbrt >= 1.0_dp)) .or. rule%bonds
+  rule%active = rule%damage .or. rule%contact%active
   rule%separation = ctl%damage_separation
   if (ctl%damage_separation == damage_separation_h_reduction) then
    deallocate(heff)
    allocate(heff(ps%n))
    heff = ps%h*h_reduction_factor(ps%dcbrt**3)
   endif
-  if (.not. rule%active) return
+  if (.not. rule%damage) return
   nt = ps%n + gl%n
   allocate(rule%dmg(nt), rule%key(nt), rule%sbond(nt))
   rule%dmg(1:ps%n) = ps%dcbrt**3
@@ -106,7 +109,7 @@ contains
   integer(i8) :: at
   pair_cut = .false.
   if (rule%contact%active) pair_cut = contact_pair(rule%contact, i, j) > 0.0_dp
-  if (pair_cut .or. .not. rule%active) return
+  if (pair_cut .or. .not. rule%damage) return
   pair_cut = separated(rule%separation, rule%dmg(i), rule%dmg(j), psum)
   if (pair_cut .or. .not. rule%bonds) return
   at = bond_entry(rule, i, rule%key(j))

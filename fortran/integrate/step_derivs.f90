@@ -112,7 +112,8 @@ contains
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
   call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, &
-                         any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage, &
+                         any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage &
+                         .or. ctl%has_contact, &
                          ps%x, ps%v, hpair, ps%m, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, sforce, &
                          rart, gl, cache)
   if (rule%bonds) call break_bonds(ps%n, ctl%bond_criterion, ctl%has_strength, cache, nl%start, &
