@@ -10,13 +10,15 @@
 !!                      act), then the artificial stress R_i
 !!   4 pass 2           bonds that break; accelerations and heating (eqs. 8, 10; 32; 31),
 !!                      viscosity; pairs cut by damage or broken bonds leave every pair pass
-!!   5 after the pairs  penalty contact forces, dS/dt (eq. 12; damaged shear modulus), dh/dt
+!!   5 after the pairs  dh/dt; the hoop terms of a curvilinear geometry; dS/dt (eq. 12;
+!!                      damaged shear modulus); penalty contact forces; external gravity
+!! In a curvilinear geometry the pair passes see the weighted masses m / w(r) (geom_hoop).
 !! Optional packages are called only when active (ctl%has_<package> or their control), so a
 !! deck that does not ask for them pays nothing.  The state is owned by the caller.
 module step_derivs
  use sph_kinds, only: dp
  use sph_codes, only: method_sph, method_stress_difference, method_mls, code_method_mls, &
-                      h_mode_rate
+                      h_mode_rate, geometry_cartesian
  use sph_state, only: particle_state, run_controls, material_table
  use neigh_cells, only: neighbour_list, update_neighbours
  use bnd_ghosts, only: ghost_list, ghost_int_columns
@@ -32,6 +34,7 @@ module step_derivs
  use strength, only: stress_rates, longitudinal_speed
  use ext_gravity, only: add_gravity
  use contact, only: contact_forces
+ use geom_hoop, only: weighted_masses, hoop_terms
  use damage_pairs, only: pair_rule, pair_rule_setup
  use damage_step, only: damage_state, damage_shear
  use damage_bonds, only: break_bonds
@@ -42,14 +45,17 @@ module step_derivs
 
 contains
 
- !> All time derivatives of the state: neighbours, eq. 7 or 1, EOS, eqs. 8 and 10 or 32 (and 12).
- subroutine derivatives(ps, ctl, mt, nl, gl)
+ !> All time derivatives of the state at time t [us]: neighbours, eq. 7 or 1, EOS, eqs. 8 and 10
+ !! or 32 (and 12).
+ subroutine derivatives(ps, ctl, mt, nl, gl, t)
   type(particle_state), intent(inout) :: ps
   type(run_controls), intent(in) :: ctl
   type(material_table), intent(in) :: mt
   type(neighbour_list), intent(inout) :: nl
   type(ghost_list), intent(inout) :: gl      !< ghost particles of the boundary planes
-  real(dp), allocatable :: gradv(:,:,:), bmat(:,:,:), rart(:,:), coef(:,:,:), coefe(:,:,:)
+  real(dp), intent(in) :: t
+  real(dp), allocatable :: gradv(:,:,:), bmat(:,:,:), rart(:,:), coef(:,:,:), coefe(:,:,:), mw(:), &
+                          wt(:)
   integer, allocatable :: order_used(:), mls_flag(:), flage(:)
   type(force_cache) :: cache
   type(viscosity_params) :: visc
@@ -77,8 +83,10 @@ contains
    mls_flag = merge(1, 0, mt%method_id(ps%mat + 1) == code_method_mls)
   endif
   all_mls = any_mls .and. all(mls_flag == 1)
-  ! 1 neighbours
-  call update_neighbours(nl, ps%n, ctl%ndim, ps%x, ps%h, ps%x0, ps%h0, ctl%planes, gl)
+  ! 1 neighbours, and the masses of the pair sums
+  allocate(mw(ps%n), wt(ps%n))
+  call weighted_masses(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ps%x, ps%h, ps%m, mw, wt)
+  call update_neighbours(nl, ps%n, ctl%ndim, ps%x, ps%h, ps%x0, ps%h0, ctl%planes, t, gl)
   ! pairs cut by damage or broken bonds; h of the pair sums (Randles' reduction)
   call pair_rule_setup(ps, ctl, mt, gl, rule, heff)
   hpair => ps%h
@@ -89,11 +97,11 @@ contains
   fused = .not. ctl%balsara .and. ctl%method /= method_stress_difference .and. &
           (.not. summation .or. all_mls)
   if (.not. (fused .or. all_mls)) &
-   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, ps%m, nl%start, nl%list, gl, &
+   call kinematics(ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, mw, nl%start, nl%list, gl, &
                    summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat, rule)
   order_used = -1
   if (any_mls) call mls_kinematics(ps%n, ctl%ndim, ctl%mls_order, mb, ns, ps%x, ps%v, hpair, &
-                                   ps%m, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
+                                   mw, nl%start, nl%list, gl, mls_flag, summation .and. all_mls, &
                                    .not. fused, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, &
                                    gradv, coef, order_used, rule)
   if (any_mls .and. ctl%has_mls) ps%mls_order = order_used
@@ -111,11 +119,12 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
-  call build_force_cache(ps%n, ctl%ndim, ns, nr, ctl%balsara, &
+  call build_force_cache(ps%n, ctl%ndim, ns, nr, &
+                         merge(ps%n, 0, ctl%geometry /= geometry_cartesian), ctl%balsara, &
                          any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage &
                          .or. ctl%has_contact, &
-                         ps%x, ps%v, hpair, ps%m, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, sforce, &
-                         rart, gl, cache)
+                         ps%x, ps%v, hpair, mw, wt, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, &
+                         sforce, rart, gl, cache)
   if (rule%bonds) call break_bonds(ps%n, ctl%bond_criterion, ctl%has_strength, cache, nl%start, &
                                    nl%list, rule)
   if (any_mls) then
@@ -137,6 +146,14 @@ contains
                    ps%nneigh, gradv, rule)
   endif
   ! 5 after the pair pass
+  if (ctl%h_mode == h_mode_rate) then
+   ps%dhdt = (ps%h/ctl%ndim)*ps%divv
+  else
+   ps%dhdt = 0.0_dp
+  endif
+  if (ctl%geometry /= geometry_cartesian) &
+   call hoop_terms(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ns, ps%x, ps%v, ps%h, ps%rho, &
+                   sforce, ps%divv, ps%drhodt, ps%a, ps%dedt, gradv)
   if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &
                                           mt%strength_id, mt%strength_par, ps%rho, ps%p, &
                                           ps%e, ps%s, gradv, ps%dsdt)
@@ -145,11 +162,6 @@ contains
   if (ctl%has_contact) call contact_forces(ps%n, ctl%ndim, rule%contact, cache%hot, nl%start, &
                                           nl%list, ps%a, ps%contact_energy, ps%contact_rate)
   if (any(ctl%gravity /= 0.0_dp)) call add_gravity(ps%n, ctl%gravity, ps%a)
-  if (ctl%h_mode == h_mode_rate) then
-   ps%dhdt = (ps%h/ctl%ndim)*ps%divv
-  else
-   ps%dhdt = 0.0_dp
-  endif
  end subroutine derivatives
 
  !> Pressure from the EOS and the signal speed: bulk, or longitudinal with strength.

@@ -90,7 +90,8 @@ def cmd_check(args) -> int:
     n = sum(bp.x.shape[0] for _, bp in parts)
     print(f"deck        {deck.path}")
     print(f"title       {deck.section('title').label}")
-    print(f"geometry    {deck.ndim}d, method {deck.section('method').label}")
+    print(f"geometry    {deck.section('geometry')['dimension']}, method "
+          f"{deck.section('method').label}")
     print(f"particles   {n}  ({len(deck.bodies)} bodies, {len(mats)} materials)")
     print("\n".join(body_lines))
     for name, eos, model in zip(mats.names, mats.models("eos"), mats.models("strength")):
@@ -195,7 +196,8 @@ def cmd_info(args) -> int:
     print(f"numpy       {numpy.__version__}")
     print(f"platform    {platform.platform()}, {os.cpu_count()} cpus")
     print(f"openmp      {core.threads()} threads (OMP_NUM_THREADS="
-          f"{os.environ.get('OMP_NUM_THREADS', 'unset')})")
+          f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, OMP_WAIT_POLICY="
+          f"{os.environ.get('OMP_WAIT_POLICY', 'unset')})")
     print(f"compiler    {core.build_info()}")
     return 0
 

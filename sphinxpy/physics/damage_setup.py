@@ -108,7 +108,7 @@ def _images(x, h, planes, reach):
     src = np.arange(x.shape[0])
     bits = np.zeros(x.shape[0], dtype=np.int64)
     pos = x.copy()
-    for kind, axis, at in np.asarray(planes, dtype=float).reshape(-1, 3):
+    for kind, axis, at, _ in np.asarray(planes, dtype=float).reshape(-1, 4):
         if int(kind) != 1:
             continue
         a = int(axis) - 1
@@ -137,7 +137,8 @@ def initial_bonds(x, h, ids, bonded, planes=()) -> tuple[np.ndarray, np.ndarray]
     bonded : ndarray (n,) of bool
         Particles of a bond-breaking material.
     planes : sequence of float
-        (kind, axis, position) of each boundary plane (kind 1: reflecting).
+        (kind, axis, position, b) of each boundary plane (kind 1: reflecting; the controls'
+        ``planes``).
 
     Returns
     -------
@@ -174,6 +175,6 @@ def initialise(st, deck, mats) -> None:
     st.n_flaws[:] = flaws.count
     models = mats.models("damage")
     if "bonds" in models:
-        from sphinxpy.physics.boundary import _planes
+        from sphinxpy.physics.boundary import planes
         bonded = np.array([m == "bonds" for m in models])[st.mat]
-        st.bonds_start, st.bonds = initial_bonds(st.x, st.h, st.id, bonded, _planes(deck))
+        st.bonds_start, st.bonds = initial_bonds(st.x, st.h, st.id, bonded, planes(deck))
