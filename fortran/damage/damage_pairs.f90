@@ -13,6 +13,7 @@
 !! a ghost partner is seen (bit a - 1: reflected along axis a).  The rule is symmetric in i
 !! and j and uses the same bits on both sides, so the pair sums stay antisymmetric.
 !! The pass without pressures (pass 1) calls it with psum = +huge: only exclusion and bonds cut.
+!! Pairs of particles of bodies in contact (fortran/contact/contact.f90) are cut always.
 module damage_pairs
  use sph_kinds, only: dp, i8
  use sph_codes, only: damage_separation_none, damage_separation_pressure_sum, &
@@ -20,6 +21,7 @@ module damage_pairs
                       code_damage_bonds, bond_stress
  use sph_state, only: particle_state, run_controls, material_table
  use bnd_ghosts, only: ghost_list
+ use contact, only: contact_rule, contact_setup, contact_pair
  implicit none
  private
  public :: pair_rule_setup, pair_cut, separated, bond_entry, h_reduction_factor
@@ -27,7 +29,8 @@ module damage_pairs
  !> What the pair rule reads: the separation mode and, per column (particles and ghosts), the
  !! damage, the bond key and the bond strength; the particles' bond lists.
  type, public :: pair_rule
-  logical :: active = .false.          !< some pair may be cut
+  logical :: active = .false.          !< some pair may be cut (damage, bonds or contact)
+  logical :: damage = .false.          !< damage or bonds may cut a pair
   logical :: bonds = .false.           !< bond lists are present
   integer :: separation = damage_separation_none
   real(dp), allocatable :: dmg(:)      !< damage D of columns 1 .. n + ng
@@ -35,6 +38,7 @@ module damage_pairs
   real(dp), allocatable :: sbond(:)    !< bond strength [Mbar] of columns (huge: unbreakable)
   integer(i8), pointer, contiguous :: bstart(:) => null()  !< offsets of the bond lists (n + 1)
   integer(i8), pointer, contiguous :: bond(:) => null()    !< bond entries
+  type(contact_rule) :: contact        !< pairs of bodies in contact
  end type pair_rule
 
 contains
@@ -52,18 +56,21 @@ contains
   logical :: with_sep
 
   allocate(heff(1))
+  call contact_setup(ps, ctl, gl, rule%contact)
+  rule%active = rule%contact%active
   if (.not. ctl%has_damage) return
   with_sep = ctl%damage_separation == damage_separation_pressure_sum .or. &
              ctl%damage_separation == damage_separation_exclude
   rule%bonds = any(mt%damage_id == code_damage_bonds) .and. size(ps%bonds) > 0
-  rule%active = (with_sep .and. any(ps%dcbrt >= 1.0_dp)) .or. rule%bonds
+  rule%damage = (with_sep .and. any(ps%dcbrt >= 1.0_dp)) .or. rule%bonds
+  rule%active = rule%damage .or. rule%contact%active
   rule%separation = ctl%damage_separation
   if (ctl%damage_separation == damage_separation_h_reduction) then
    deallocate(heff)
    allocate(heff(ps%n))
    heff = ps%h*h_reduction_factor(ps%dcbrt**3)
   endif
-  if (.not. rule%active) return
+  if (.not. rule%damage) return
   nt = ps%n + gl%n
   allocate(rule%dmg(nt), rule%key(nt), rule%sbond(nt))
   rule%dmg(1:ps%n) = ps%dcbrt**3
@@ -93,15 +100,16 @@ contains
   h_reduction_factor = 1.0_dp - 0.2_dp*min(max(d, 0.0_dp), 1.0_dp)
  end function h_reduction_factor
 
- !> Whether the pair (i, j) leaves the sums: its bond is broken, or the separation rule of
- !! its damages and pressure sum psum = p_i + p_j [Mbar] cuts it.
+ !> Whether the pair (i, j) leaves the sums: its bodies are in contact, its bond is broken, or
+ !! the separation rule of its damages and pressure sum psum = p_i + p_j [Mbar] cuts it.
  pure logical function pair_cut(rule, i, j, psum)
   type(pair_rule), intent(in) :: rule
   integer, intent(in) :: i, j
   real(dp), intent(in) :: psum
   integer(i8) :: at
   pair_cut = .false.
-  if (.not. rule%active) return
+  if (rule%contact%active) pair_cut = contact_pair(rule%contact, i, j) > 0.0_dp
+  if (pair_cut .or. .not. rule%damage) return
   pair_cut = separated(rule%separation, rule%dmg(i), rule%dmg(j), psum)
   if (pair_cut .or. .not. rule%bonds) return
   at = bond_entry(rule, i, rule%key(j))

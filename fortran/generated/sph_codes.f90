@@ -140,7 +140,8 @@ module sph_codes
  integer, parameter :: vote_acceleration = 2
  integer, parameter :: vote_hoop = 3
  integer, parameter :: vote_damage = 4
- integer, parameter :: n_votes = 4
+ integer, parameter :: vote_contact = 5
+ integer, parameter :: n_votes = 5
  ! per-particle checks (0: the particle is fine)
  integer, parameter :: check_x = 1   !< x finite
  integer, parameter :: check_v = 2   !< v finite

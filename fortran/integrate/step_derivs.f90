@@ -11,7 +11,7 @@
 !!   4 pass 2           bonds that break; accelerations and heating (eqs. 8, 10; 32; 31),
 !!                      viscosity; pairs cut by damage or broken bonds leave every pair pass
 !!   5 after the pairs  dh/dt; the hoop terms of a curvilinear geometry; dS/dt (eq. 12;
-!!                      damaged shear modulus); external gravity
+!!                      damaged shear modulus); penalty contact forces; external gravity
 !! In a curvilinear geometry the pair passes see the weighted masses m / w(r) (geom_hoop).
 !! Optional packages are called only when active (ctl%has_<package> or their control), so a
 !! deck that does not ask for them pays nothing.  The state is owned by the caller.
@@ -34,6 +34,7 @@ module step_derivs
  use eos, only: eos_update
  use strength, only: stress_rates, longitudinal_speed
  use ext_gravity, only: add_gravity
+ use contact, only: contact_forces
  use geom_hoop, only: weighted_masses, hoop_terms
  use damage_pairs, only: pair_rule, pair_rule_setup
  use damage_step, only: damage_state, damage_shear
@@ -123,7 +124,8 @@ contains
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
   call build_force_cache(kc, ps%n, ctl%ndim, ns, nr, &
                          merge(ps%n, 0, ctl%geometry /= geometry_cartesian), ctl%balsara, &
-                         any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage, &
+                         any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage &
+                         .or. ctl%has_contact, &
                          ps%x, ps%v, hpair, mw, wt, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, &
                          sforce, rart, gl, cache)
   if (rule%bonds) call break_bonds(ps%n, ctl%bond_criterion, ctl%has_strength, cache, nl%start, &
@@ -160,6 +162,8 @@ contains
                                           ps%e, ps%s, gradv, ps%dsdt)
   if (ctl%has_damage .and. ctl%has_strength .and. &
       ctl%damage_coupling == damage_coupling_yield_shear) call damage_shear(ps, mt, gradv)
+  if (ctl%has_contact) call contact_forces(ps%n, ctl%ndim, rule%contact, cache%hot, nl%start, &
+                                          nl%list, ps%a, ps%contact_energy, ps%contact_rate)
   if (any(ctl%gravity /= 0.0_dp)) call add_gravity(ps%n, ctl%gravity, ps%a)
  end subroutine derivatives
 

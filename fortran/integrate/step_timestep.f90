@@ -15,6 +15,7 @@ module step_timestep
  use geom_hoop, only: hoop_timestep
  use sph_state, only: particle_state, run_controls, state_check
  use damage_point, only: damage_top
+ use contact, only: contact_vote
  implicit none
  private
  public :: timestep, first_bad
@@ -53,6 +54,7 @@ contains
     limiter = vote_hoop
    endif
   endif
+  if (ctl%has_contact) call contact_vote(ps, ctl, dt, limiter)
   call bad_and_check(ps, ctl, bad, check)
   if (.not. ctl%has_damage) return
   dtd = huge(1.0_dp)
