@@ -24,8 +24,10 @@ __all__ = ["Frame", "Shape", "Primitive", "Box", "Ball", "Shell", "Cylinder", "R
 
 
 def ball_measure(ndim: int, radius: float) -> float:
-    """Exact measure [cm^ndim] of the ball of a radius [cm] in ndim dimensions."""
-    return pi ** (ndim / 2) / gamma(ndim / 2 + 1) * radius ** ndim
+    """Exact measure [cm^ndim] of the ball of a radius [cm] in ndim dimensions (inf when it
+    exceeds the floating-point range: the particle-count guard then refuses the body)."""
+    with np.errstate(over="ignore"):
+        return float(pi ** (ndim / 2) / gamma(ndim / 2 + 1) * np.float64(radius) ** ndim)
 
 
 def _pad(vector) -> np.ndarray:

@@ -82,6 +82,16 @@ def test_count_guard_refuses_before_allocating(make_deck):
     assert seconds < 1.0 and peak < 20e6, (seconds, peak)
 
 
+@pytest.mark.parametrize("ndim", [2, 3])
+def test_body_beyond_the_floating_point_range_is_refused(make_deck, ndim):
+    """A sphere of radius 1e200 cm (its volume overflows a float) is one line naming the body,
+    not an OverflowError (found by the deck fuzzer)."""
+    centre = " ".join(["0"] * ndim)
+    deck = make_deck(ndim, 0.1, f"body sphere  material = m  center = {centre}  radius = 1e200")
+    with pytest.raises(DeckError, match=r"bodies.deck:6: body sphere: about inf particles"):
+        generate(deck)
+
+
 def test_count_limit_from_the_environment(make_deck, monkeypatch):
     deck = make_deck(2, 0.1, "body box  material = m  lower = 0 0  upper = 1 1")
     monkeypatch.setenv("SPHINXPY_MAX_PARTICLES", "99")
