@@ -74,20 +74,21 @@ def _domain(deck):
 
 def _check_resolution(deck):
     """Refuse an h_over_dx at which a particle of a lattice has no neighbour (the support
-    R h of the pair loops' cubic kernel within the spacing dx); warn below 1, where its
-    sums have few terms."""
+    R h of the deck's kernel within the spacing dx); warn below 1, where its sums have few
+    terms."""
     import warnings
 
     from sphinxpy import kernels
     from sphinxpy.errors import DeckError, SetupWarning
     res = deck.section("resolution")
     eta = res["h_over_dx"]
-    support = kernels.constants("cubic", deck.ndim).support
+    support = kernels.constants(deck.section("hydro")["kernel"], deck.ndim).support
     if support * eta <= 1.0:
         raise DeckError(f"resolution: h_over_dx = {eta:g} leaves every particle without a "
                         f"neighbour (the kernel reaches {support:g} h = {support * eta:g} dx, "
                         "not the next particle at dx)", *res.site_of("h_over_dx"), "h_over_dx",
-                        "use h_over_dx = 1.2 to 1.5")
+                        f"use h_over_dx = {KERNEL_H_OVER_DX[deck.section('hydro')['kernel']]:g}, the "
+                        "kernel's default")
     if eta < 1.0:
         reach = np.arange(-int(support * eta) - 1, int(support * eta) + 2)
         grid = np.meshgrid(*[reach] * deck.ndim, indexing="ij")

@@ -20,11 +20,13 @@ time stop = 1
 resolution dx = 0.01  h_over_dx = {eta}
 material w  preset = tungsten_ha {extra}
 body box  material = w  lower = -0.2  upper = 0  {body}
-"""
+{hydro}"""
 
 
-def deck(body="energy = 0", eta=1.5, extra=""):
-    return parse_deck_text(DECK.format(body=body, eta=eta, extra=extra), filename="w.deck")
+def deck(body="energy = 0", eta=1.5, extra="", kernel=None):
+    hydro = f"hydro kernel = {kernel}" if kernel else ""
+    return parse_deck_text(DECK.format(body=body, eta=eta, extra=extra, hydro=hydro),
+                           filename="w.deck")
 
 
 def warnings_of(make):
@@ -72,20 +74,25 @@ def test_density_off_rho0_warns_with_the_pressure_it_implies():
 
 def test_check_prints_the_density_warning(tmp_path, capsys):
     path = tmp_path / "w.deck"
-    path.write_text(DECK.format(body="density = 17.0  energy = 0", eta=1.5, extra=""))
+    path.write_text(DECK.format(body="density = 17.0  energy = 0", eta=1.5, extra="", hydro=""))
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out
     assert "warning     body 1" in out and "GPa" in out and "omit density" in out, out
 
 
 def test_no_neighbour_resolution_is_refused_and_few_warned():
+    """The reach is the deck's kernel's: 2 h for the cubic, 3 h for the quintic (the default)."""
     with pytest.raises(DeckError, match="3: resolution: h_over_dx = 0.5 leaves every particle "
-                                        "without a neighbour"):
-        MaterialTable.from_deck(deck(eta=0.5))
-    _, notes = warnings_of(lambda: MaterialTable.from_deck(deck(eta=0.8)))
+                                        "without a neighbour.*h_over_dx = 2, the kernel"):
+        MaterialTable.from_deck(deck(eta=0.5, kernel="cubic"))
+    _, notes = warnings_of(lambda: MaterialTable.from_deck(deck(eta=0.8, kernel="cubic")))
     assert any("h_over_dx = 0.8 gives 2 neighbours" in n for n in notes), notes
-    _, notes = warnings_of(lambda: MaterialTable.from_deck(deck(eta=1.2)))
+    _, notes = warnings_of(lambda: MaterialTable.from_deck(deck(eta=1.2, kernel="cubic")))
     assert not notes, notes
+    with pytest.raises(DeckError, match="h_over_dx = 0.3 leaves every particle"):
+        MaterialTable.from_deck(deck(eta=0.3))
+    _, notes = warnings_of(lambda: MaterialTable.from_deck(deck(eta=0.5)))
+    assert any("h_over_dx = 0.5 gives 2 neighbours" in n for n in notes), notes
 
 
 def test_yield_above_shear_modulus_warns():
@@ -100,7 +107,7 @@ def test_johnson_cook_melt_below_room_temperature_is_refused(tmp_path, capsys):
                                         "t_room = 300 K"):
         MaterialTable.from_deck(deck(extra=" t_melt = 250 K"))
     path = tmp_path / "jc.deck"
-    path.write_text(DECK.format(body="energy = 0", eta=1.5, extra=" t_melt = 250"))
+    path.write_text(DECK.format(body="energy = 0", eta=1.5, extra=" t_melt = 250", hydro=""))
     assert main(["check", str(path)]) == 2
     assert "t_melt" in capsys.readouterr().err
 
