@@ -119,7 +119,6 @@ class Records:
         self.series = [SampledSeries(history, sim.event_times("history_every"),
                                      history_values, self._history_rows, after)]
         if sim.tracers:
-            self._ids = np.array([pid for _, pid in sim.tracers])
             self._index = None
             folder.record("tracers.csv")
             with folder.writing(folder.path / "tracers.csv"):
@@ -132,8 +131,12 @@ class Records:
 
     def _tracer_values(self, sim):
         st = sim.state
-        if self._index is None or not np.array_equal(st.id[self._index], self._ids):
-            self._index = np.array([int(np.flatnonzero(st.id == pid)[0]) for pid in self._ids])
+        ids = np.array([pid for _, pid in sim.tracers], dtype=st.id.dtype)
+        if (self._index is None or self._index.size != ids.size
+                or (ids.size and self._index.max() >= st.n)
+                or not np.array_equal(st.id[self._index], ids)):
+            self._index = np.array([int(np.flatnonzero(st.id == pid)[0]) for pid in ids],
+                                   dtype=int)
         return tracer_values(sim, self._index)
 
     @staticmethod

@@ -162,6 +162,12 @@ class Simulation:
         self.reference["removed_energy"] = self.removed("energy") + float(energy)
         self.notify(f"t = {st.t:.6g} us: {int(outside.sum())} particle(s) left the domain "
                     f"and were removed ({float(gone.sum()):.6g} g)")
+        gone_ids = set(st.id[outside].tolist())
+        lost = [name for name, pid in self.tracers if pid in gone_ids]
+        if lost:
+            self.tracers = [(name, pid) for name, pid in self.tracers if pid not in gone_ids]
+            self.notify(f"t = {st.t:.6g} us: tracer(s) {', '.join(lost)} left with their "
+                        "particle; tracers.csv has no more rows of them")
         self.state = st.select(~outside)
         self.limiter = core.derivatives(self.state, ctl, self.materials)
         return self.state

@@ -62,3 +62,24 @@ def test_select_keeps_every_field_of_the_chosen_particles():
     assert part.n == int(keep.sum())
     for name, arr in st.arrays().items():
         assert np.array_equal(getattr(part, name), arr[keep]), f"field {name} not selected"
+
+
+def test_tracer_of_a_removed_particle_stops_with_a_note(tmp_path):
+    """A tracer on the debris that leaves: the run goes on, the tracer's rows end when its
+    particle is removed, the other tracer's rows go on to the end, and the user is told."""
+    text = DECK.format(leave="leave = remove") + (
+        "tracer debris position = 0.72\ntracer slab position = 0.25\n"
+        "output every = 0.1  tracer_every = 0.05\n")
+    sim = Simulation(parse_deck_text(text, filename="leavers.deck"))
+    notes = []
+    sim.notify = notes.append
+    sim.run(tmp_path / "run", progress=False)
+    rows = (tmp_path / "run" / "tracers.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    names = [r.split(",")[header.index("tracer")] for r in rows[1:]]
+    times = [float(r.split(",")[header.index("t")]) for r in rows[1:]]
+    last_debris = max(t for t, n in zip(times, names) if n == "debris")
+    last_slab = max(t for t, n in zip(times, names) if n == "slab")
+    assert last_slab == pytest.approx(0.4), f"slab tracer ends at {last_slab}"
+    assert last_debris < 0.4, f"debris tracer still recorded at {last_debris}"
+    assert any("tracer(s) debris left with their particle" in n for n in notes), notes
