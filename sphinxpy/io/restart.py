@@ -603,7 +603,10 @@ def check_compatible(sim, data: RestartData) -> None:
     tail = f"; only the {CHANGEABLE} sections may change on restart"
     if data.ndim != sim.deck.ndim:
         raise RestartError(f"{name} is {data.ndim}d, the deck is {sim.deck.ndim}d{tail}")
-    if data.n_particles != sim.state.n:
+    removed = data.n_particles < sim.state.n and data.reference.get("removed_mass", 0.0) > 0.0
+    if removed:      # particles that left the domain (domain leave = remove): a subset of ids
+        removed = bool(np.all(np.isin(data.arrays["id"], sim.state.id)))
+    if data.n_particles != sim.state.n and not removed:
         raise RestartError(f"{name} holds {data.n_particles} particles, the deck makes "
                            f"{sim.state.n}{tail}")
     mats = sim.materials
@@ -673,5 +676,8 @@ def restore(sim, data: RestartData) -> None:
     sim.state = st
     sim.reference = dict(data.reference)
     sim.limiter = data.limiter
+    # tracers whose particle left the domain before the checkpoint (domain leave = remove)
+    present = set(st.id.tolist())
+    sim.tracers = [(name, pid) for name, pid in getattr(sim, "tracers", []) if pid in present]
     if data.rng_state is not None:
         sim.rng_state = data.rng_state

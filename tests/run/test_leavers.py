@@ -83,3 +83,27 @@ def test_tracer_of_a_removed_particle_stops_with_a_note(tmp_path):
     assert last_slab == pytest.approx(0.4), f"slab tracer ends at {last_slab}"
     assert last_debris < 0.4, f"debris tracer still recorded at {last_debris}"
     assert any("tracer(s) debris left with their particle" in n for n in notes), notes
+
+
+def test_restart_after_a_tracer_left_goes_on_without_it(tmp_path):
+    """A checkpoint written after the debris (and its tracer) left restarts (the deck makes 55
+    particles, the file holds the 50 left) and continues bit for bit."""
+    from sphinxpy.io import restart
+    text = DECK.format(leave="leave = remove") + (
+        "tracer debris position = 0.72\ntracer slab position = 0.25\n")
+    deck = parse_deck_text(text, filename="leavers.deck")
+    sim = Simulation(deck)
+    sim.notify = lambda note: None
+    sim.start()
+    sim.advance_to(0.3)
+    assert [name for name, _ in sim.tracers] == ["slab"]
+    path = restart.write_restart(tmp_path / "r.h5", sim)
+    resumed = Simulation(deck)
+    resumed.notify = lambda note: None
+    restart.restore(resumed, restart.read_restart(path))
+    assert [name for name, _ in resumed.tracers] == ["slab"]
+    resumed.advance_to(0.4)
+    sim.advance_to(0.4)
+    assert resumed.state.t == sim.state.t and resumed.state.n == sim.state.n == 50
+    assert np.array_equal(resumed.state.x, sim.state.x), "restart differs from the run it continues"
+    assert resumed.removed("mass") == sim.removed("mass")
