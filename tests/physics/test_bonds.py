@@ -150,6 +150,9 @@ def test_restart_keeps_broken_bonds_bitwise(tmp_path):
     checkpoint = sorted((tmp_path / "full").glob("restart_*.h5"))[0]
     data = restart.read_restart(checkpoint)
     assert data.time == pytest.approx(0.75) and np.sum(data.arrays["bonds"] & 1) > 0
+    from sphinxpy.analysis.fragments import read_particles
+    snapshot = read_particles(checkpoint)           # sphinxpy fragments on the restart file
+    assert snapshot.has_damage and 2 * len(snapshot.broken) == np.sum(data.arrays["bonds"] & 1)
     resumed = Simulation(parse_deck_text(text, filename="bonds_2d.deck"))
     restart.restore(resumed, data)
     resumed.run(tmp_path / "resumed", progress=False, resume=True)

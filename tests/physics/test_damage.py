@@ -268,3 +268,60 @@ def test_restart_in_the_middle_of_fracture_continues_bitwise(tmp_path):
     resumed.run(tmp_path / "resumed", progress=False, resume=True)
     assert resumed.state.step == full.state.step
     assert_states_equal(full.state, resumed.state, "differs after the restart")
+
+
+def test_yield_coupling_removes_the_deviator_of_fully_damaged_material():
+    """The paper's coupling: with strength (epp), a fully damaged particle's deviator is
+    returned to (1 - D) Y = 0 by the next step; a half damaged one's von Mises stress is at
+    most Y/2; the pressure is the EOS's."""
+    from sphinxpy.tensors import von_mises
+    strong = SPHSF.replace("sigma_u = 0", "sigma_u = 1000 kbar")     # no flaw activates
+    sim = bar(rho=0.995 * RHO0, strength="epp", options="separation = none", constants=strong)
+    st = sim.state
+    st.v[:, 0] = 0.1 * st.x[:, 0]               # stretching: the deviator grows
+    sim.advance_to(0.05)
+    inner = interior(st)
+    y0 = sim.materials.constant("strength", "yield")[0]
+    assert von_mises(st.s)[inner].max() > 0.9 * y0, "the bar should yield"
+    st.dcbrt[inner] = np.where(st.x[inner, 0] > 0, 1.0, 0.5 ** (1 / 3))
+    core.advance(st, sim.controls, sim.materials, 1.0, 2)
+    vm = von_mises(st.s)
+    full, half = inner & (st.x[:, 0] > 0.05), inner & (st.x[:, 0] < -0.05)
+    print(f"von Mises / Y: D = 1 {vm[full].max() / y0:.2e}, D = 0.5 {vm[half].max() / y0:.4f}")
+    assert np.all(vm[full] == 0.0) and vm[half].max() <= 0.5 * y0 * (1 + 1e-12)
+
+
+def test_yield_shear_coupling_halves_hookes_law_at_half_damage():
+    """yield-shear: the elastic rate 2 mu dev(eps_dot) of eq. 12 is scaled by 1 - D; from S = 0
+    under a uniform strain rate (no rotation term) dS/dt at D = 0.5 is half that at D = 0."""
+    rates = []
+    for d in (0.0, 0.5):
+        sim = bar(rho=RHO0, strength="epp", options="coupling = yield-shear")
+        st = sim.state
+        st.v[:, 0] = 0.001 * st.x[:, 0]
+        st.dcbrt[:] = d ** (1 / 3)
+        core.derivatives(st, sim.controls, sim.materials)
+        rates.append(st.dsdt[interior(st)].copy())
+    ratio = rates[1][:, 0] / rates[0][:, 0]
+    assert np.abs(rates[0][:, 0]).min() > 0 and np.allclose(ratio, 0.5, rtol=1e-12, atol=0), \
+        f"ratio {ratio.min()} .. {ratio.max()} (expected 0.5)"
+
+
+def test_h_reduction_shrinks_the_sums_of_damaged_particles():
+    """separation = h-reduction (Randles et al. 1995): the pair sums of fully damaged particles
+    use 0.8 h (2D disc: fewer neighbours inside the support), h itself is kept; pressure-sum
+    leaves the support alone."""
+    from helpers import DECKS
+    counts = {}
+    for separation in ("h-reduction", "pressure-sum"):
+        text = (DECKS / "impact_2d_fragments.deck").read_text().replace(
+            "damage   seed = 1", f"damage   seed = 1  separation = {separation}")
+        sim = Simulation(parse_deck_text(text, filename="h.deck"))
+        sim.state.dcbrt[:] = 1.0
+        sim.state.v[:] = 0.0
+        h = sim.state.h.copy()
+        core.derivatives(sim.state, sim.controls, sim.materials)
+        assert np.array_equal(sim.state.h, h)
+        counts[separation] = np.median(sim.state.nneigh)
+    print(f"median neighbours: {counts}")
+    assert counts["h-reduction"] < 0.9 * counts["pressure-sum"]   # 20 against 24 measured
