@@ -79,17 +79,20 @@ def test_no_damage_in_compression():
             "damage under compression"
 
 
-@pytest.mark.parametrize("multiplier,stretch", [("count", 0.01), ("fraction", 0.01),
-                                                ("count", 0.025)])
-def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretch):
+@pytest.mark.parametrize("multiplier,stretch,length", [
+    ("count", 0.01, "volume"), ("fraction", 0.01, "volume"), ("count", 0.025, "volume"),
+    ("count", 0.01, "h"), ("fraction", 0.01, "support")])
+def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretch, length):
     """A bar stretched by 1 % (sigma_1 = -P ~ 1.7 GPa, among the thresholds of 0 .. 3 GPa) or
     2.5 % (~4 GPa, above all of them), constant in the interior: the flaws below the load
     activate at once and D = min((n C_g t/R_s)^3, n_act/n_stored) exactly
     (damage_reference.damage_after), n = n_act (count) or n_act/n_stored (fraction); with the
-    paper's yield coupling, no strength and no separation nothing acts back on the stress.
+    paper's yield coupling, no strength and no separation nothing acts back on the stress;
+    R_s the particle size (the paper), h or the support radius 2 h (length option).
     Every interior particle to 1e-12 at several times; above all thresholds, every one reaches
     D = 1."""
-    sim = bar(rho=(1 - stretch) * RHO0, options=f"multiplier = {multiplier}  separation = none")
+    sim = bar(rho=(1 - stretch) * RHO0,
+              options=f"multiplier = {multiplier}  separation = none  length = {length}")
     st = sim.state
     inner = interior(st)
     load = st.sigma1[inner].copy()
@@ -103,7 +106,7 @@ def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretc
     else:
         assert np.array_equal(n_act, kept), "the load should exceed every threshold"
     c_g = dr.crack_speed(st.cs[inner], 0.4)
-    r_s = (st.m / st.rho)[inner]
+    r_s = {"volume": st.m / st.rho, "h": st.h, "support": 2.0 * st.h}[length][inner].copy()
     worst = 0.0
     for t in (0.002, 0.005, 0.01, 0.03, 0.1):
         sim.advance_to(t)
@@ -111,7 +114,7 @@ def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretc
         assert change < 1e-12, f"the interior load changed by {change:.1e} (tol 1e-12)"
         expected = dr.damage_after(0.0, t, n_act, kept, c_g, r_s, multiplier)
         worst = max(worst, np.abs(st.dcbrt[inner] ** 3 - expected).max())
-    print(f"{multiplier}, stretch {stretch}: largest |D - closed form| = {worst:.2e}; "
+    print(f"{multiplier}, stretch {stretch}, R_s {length}: largest |D - closed form| = {worst:.2e}; "
           f"D = 1 in {np.sum(st.dcbrt[inner] == 1)} of {inner.sum()} particles")
     assert worst < 1e-12, f"D differs from the closed form of eq. 21 by {worst:.2e} (tol 1e-12)"
     assert np.array_equal(st.n_active[inner], n_act) and np.all(st.dcbrt <= 1.0)
@@ -190,12 +193,14 @@ def test_benz_asphaug_exclusion_carries_neither():
     assert abs(left - 100.0) < 1.0 and abs(right) < 1.0
 
 
-def test_deviator_coupling_scales_tension_and_deviator():
-    """Benz-Asphaug coupling: a particle of damage D feels (1 - D) P in tension; compression is
-    not scaled.  Measured on the stretched and the compressed bar with D set to 0.5."""
-    for rho, scaled in ((0.99 * RHO0, 0.5), (1.01 * RHO0, 1.0)):
-        ref = bar(rho=rho, options="coupling = deviator").state.p.copy()
-        sim = bar(rho=rho, options="coupling = deviator")
+@pytest.mark.parametrize("coupling,factor", [("deviator", 0.5), ("randles", 0.75)])
+def test_coupling_scales_tension_not_compression(coupling, factor):
+    """Benz-Asphaug coupling: a particle of damage D feels (1 - D) P in tension, Randles'
+    (1 - D^2) P; compression is not scaled.  Measured on the stretched and the compressed bar
+    with D set to 0.5."""
+    for rho, scaled in ((0.99 * RHO0, factor), (1.01 * RHO0, 1.0)):
+        ref = bar(rho=rho, options=f"coupling = {coupling}").state.p.copy()
+        sim = bar(rho=rho, options=f"coupling = {coupling}")
         sim.state.dcbrt[:] = 0.5 ** (1 / 3)
         core.derivatives(sim.state, sim.controls, sim.materials)
         ratio = sim.state.p / ref
