@@ -13,7 +13,10 @@ a 0.4 cm target, the issue's case) and a triangular pulse for the spall strength
   way to the free surface (about 35 % at 0.2 cm, measured here; printed).  A triangular pulse
   (a ramped release, as explosive loading or a thin flyer's rarefaction gives) is followed:
   there rho0 c0 Delta u / 2 converges to the threshold of the minimum-pressure model and is
-  within 15 % of it at dx = 0.001 cm.
+  within 15 % of it at dx = 0.001 cm.  For SPHSF the threshold depends on the strain rate
+  (the tension keeps rising while D grows); its spall strength at the run's rate is the
+  tension at which eq. 21 with the flaws of the first particle to fail reaches D = 1 under
+  the undamaged tension history, and the pull-back gives it within 15 %.
 * Convergence: the plane's position at dx, dx/2, dx/4 (minimum pressure, whose threshold does
   not depend on the particles, without strength).
 """
@@ -91,21 +94,22 @@ FLAWS = {"spall_1d": (False, "count", "volume", False),
          "spall_1d_cagnoux_glenn": (False, "count", "volume", False)}
 
 
-def predicted_plane(name, initial):
-    """x0 [cm] of the particle(s) that the model fails first under the tension history of the
-    deck without fracture, and that time [us]: the first to reach D = 1 by eq. 21 integrated
-    with its own flaws (sphinxpy/physics/damage_reference.py) for the models whose coupling
-    leaves the tension alone before D = 1 (sphsf, cagnoux-glenn: yield); the first to
-    activate a flaw for those whose (1 - D) relieves it from then on, so that the undamaged
-    history no longer holds (benz-asphaug, grady-kipp); the first whose -P exceeds p_min or
-    sigma_1 the bond strength for the others."""
+def first_failures(name, text, initial, stop):
+    """Time [us] at which each particle of deck ``text`` fails under the tension history of
+    the same deck without fracture (inf: never), and its load sigma_1 [Mbar] then.  The
+    particles of the models whose coupling leaves the tension alone before D = 1 (sphsf,
+    cagnoux-glenn: yield) fail when eq. 21, integrated with their own flaws
+    (sphinxpy/physics/damage_reference.py), reaches D = 1; those whose (1 - D) relieves the
+    tension from the first active flaw on (benz-asphaug, grady-kipp) when a flaw activates,
+    since from then on the undamaged history no longer holds; the others when -P exceeds
+    p_min or sigma_1 the bond strength.  ``name`` is the deck whose model and choices apply."""
     flaws = FlawSet(initial.flaws_start, initial.flaws, initial.n_flaws, "Mbar")
     kept = np.diff(initial.flaws_start)
-    text = deck_text(name)
     line = next(ln for ln in text.splitlines() if ln.startswith("material"))
     text = text.replace(line, line[:line.index("damage =")] + "damage = min-pressure  "
                         "p_min = 1e5 kbar")       # never fails; sigma_1 still formed
     first = np.full(initial.n, np.inf)
+    load_then = np.full(initial.n, np.nan)
     dcbrt = np.zeros(initial.n)
 
     def sample(sim):
@@ -119,16 +123,25 @@ def predicted_plane(name, initial):
             load = st.sigma1 / young(st) if strain else st.sigma1
             active = dr.active_flaws(flaws, load)
             if acts:
-                first[(active > 0) & np.isinf(first)] = st.t
-                return
-            r_s = 2.0 * st.h if length == "support" else st.m / st.rho
-            rate = dr.damage_rate(active, kept, dr.crack_speed(st.cs), r_s, multiplier)
-            top = np.cbrt(dr.damage_cap(active, kept))
-            dcbrt[:] = np.maximum(dcbrt, np.minimum(dcbrt + EVERY * rate, top))
-            failed = dcbrt >= 1.0
-        first[failed & np.isinf(first)] = st.t
+                failed = active > 0
+            else:
+                r_s = 2.0 * st.h if length == "support" else st.m / st.rho
+                rate = dr.damage_rate(active, kept, dr.crack_speed(st.cs), r_s, multiplier)
+                top = np.cbrt(dr.damage_cap(active, kept))
+                dcbrt[:] = np.maximum(dcbrt, np.minimum(dcbrt + EVERY * rate, top))
+                failed = dcbrt >= 1.0
+        now = failed & np.isinf(first)
+        first[now] = st.t
+        load_then[now] = st.sigma1[now]
 
-    _, x0, _, _ = run(text, 1.6, sample)
+    _, x0, _, _ = run(text, stop, sample)
+    return x0, first, load_then
+
+
+def predicted_plane(name, initial):
+    """x0 [cm] of the particle(s) that the model fails first under the tension history of the
+    deck without fracture (:func:`first_failures`), and that time [us]."""
+    x0, first, _ = first_failures(name, deck_text(name), initial, 1.6)
     t = first.min()
     return float(np.mean(x0[first == t])), t
 
@@ -226,3 +239,36 @@ def test_spall_plane_converges_with_resolution():
     print(f"first failures at dx, dx/2, dx/4 centred at {np.round(planes, 5)} cm; "
           f"changes {np.round(steps, 5)} cm")
     assert steps[1] < steps[0] and steps[1] < DX / 4, f"no convergence: {planes}"
+
+
+#: SPHSF constants of the triangular pulse: thresholds 2-5 GPa, about ten flaws per particle at
+#: dx = 0.001 cm (V0 = 1e-4 cm^3 against 1e-3 cm^3 of a particle of unit cross-section).
+SPHSF_PULSE = ("damage = sphsf  weibull_m = 2  sigma_u = 20 kbar  sigma_0 = 30 kbar  "
+               "flaw_volume = 1e-4 cm^3")
+
+
+@pytest.mark.slow
+def test_sphsf_spall_strength_is_its_failure_tension_at_the_runs_strain_rate():
+    """SPHSF, triangular pulse (6 GPa, 0.2 cm tail: strain rate A/(rho0 c0 L) of its tail):
+    rho0 c0 Delta u / 2 from the pull-back within 15 % of the model's spall strength at the
+    run's strain rate -- the tension sigma_1 at which eq. 21, integrated with the flaws of the
+    first particle to fail under the pulse's tension history without fracture, reaches D = 1
+    (first_failures); that tension includes the rise during the growth of D, which is what
+    makes SPHSF rate dependent."""
+    dx = 0.001
+    text = triangular_pulse(dx, model=SPHSF_PULSE)
+    initial = Simulation(parse_deck_text(text, filename="pulse.deck")).state
+    x0, first, load = first_failures("spall_1d", text, initial, 1.6)
+    k = int(np.argmin(first))
+    threshold = float(load[k])
+    weakest = float(initial.flaws[initial.flaws_start[k]])
+    _, _, times, u = run(text, 1.6)
+    top, low, _ = pullback(times, u)
+    sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    error = sigma / threshold - 1.0
+    rate = 0.06 / (RHO0 * C0 * 0.2)
+    print(f"SPHSF pulse (tail strain rate {rate * 1e6:.2e} 1/s): first failure at x0 = "
+          f"{x0[k]:.4f} cm, t = {first[k]:.3f} us, sigma_1 = {threshold * 100:.2f} GPa (its "
+          f"weakest flaw {weakest * 100:.2f} GPa); free surface {top:.1f} -> {low:.1f} m/s, "
+          f"rho0 c0 du/2 = {sigma * 100:.2f} GPa ({error:+.1%})")
+    assert abs(error) < 0.15, f"spall strength off by {error:+.1%} (tol 15 %)"
