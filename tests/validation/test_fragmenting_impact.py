@@ -49,3 +49,33 @@ def test_fragment_statistics_over_eight_seeds_at_two_resolutions():
     assert np.array_equal(again.masses, first.masses), "the same seed gave other fragments"
     ratio = results["0.005"]["fragments"][0] / results["0.01"]["fragments"][0]
     print(f"mean fragment count at dx/2 over dx: {ratio:.2f}")
+
+
+def _fragmenting_disc(nthreads, stop=1.0):
+    """The deck at dx = 0.005 cm (2828 particles: the loops run in parallel) to ``stop`` [us]
+    with ``nthreads`` OpenMP threads."""
+    from sphinxpy import core
+    from sphinxpy.deck import parse_deck_text
+    from sphinxpy.run import Simulation
+    previous = core.threads()
+    core.set_threads(nthreads)
+    try:
+        text = DECK.read_text().replace("dx = 0.01 cm", "dx = 0.005 cm")
+        sim = Simulation(parse_deck_text(text, filename=DECK.name))
+        sim.start()
+        sim.advance_to(stop)
+        return sim.state
+    finally:
+        core.set_threads(previous)
+
+
+@pytest.mark.slow
+def test_fragmenting_impact_is_bitwise_independent_of_threads():
+    """2D fracture with the symmetry plane's ghosts, the flaws' ragged list and the cuts of
+    fully damaged pairs: 1 and 2 threads give the same bits in every array at 1 us."""
+    from helpers import assert_states_equal
+    one, two = _fragmenting_disc(1), _fragmenting_disc(2)
+    print(f"{one.n} particles, {one.step} steps, D = 1 in {np.sum(one.dcbrt == 1.0)}")
+    assert one.n > 2000 and one.step == two.step
+    assert np.sum(one.dcbrt == 1.0) > 50, "the disc should be fracturing"
+    assert_states_equal(one, two)
