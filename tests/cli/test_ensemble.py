@@ -4,7 +4,7 @@ import csv
 
 import numpy as np
 
-from sphinxpy.analysis.ensemble import run_realisation, summary
+from sphinxpy.analysis.ensemble import MEASURES, run_ensemble, run_realisation, summary
 from sphinxpy.cli import main
 
 from helpers import DECKS
@@ -15,7 +15,8 @@ SMALL = (DECKS / "spall_1d_cagnoux_glenn.deck").read_text().replace(
 
 def test_ensemble_table_csv_and_plot(tmp_path, capsys):
     """Two seeds of a coarse spall deck: a row per seed, mean and std, a CSV with the same
-    numbers and a PNG; the seeds give different thresholds and so different runs."""
+    numbers and a PNG; the seeds give different thresholds and so different runs; two
+    parallel processes give the same realisations bit for bit."""
     deck = tmp_path / "spall.deck"
     deck.write_text(SMALL)
     assert main(["ensemble", str(deck), "--seeds", "2", "--processes", "1"]) == 0
@@ -28,6 +29,12 @@ def test_ensemble_table_csv_and_plot(tmp_path, capsys):
     stats = summary([one, two])
     assert np.isfinite(one.spall_strength) and one.spall_strength != two.spall_strength
     assert abs(float(rows[3][5]) - 100 * stats["spall_strength"][0]) < 1e-9
+    parallel = run_ensemble(SMALL, str(deck), [1, 2], processes=2)
+    for serial, par in zip((one, two), parallel):
+        assert par.seed == serial.seed and np.array_equal(par.masses, serial.masses)
+        same = [np.array_equal(par.measure(n), serial.measure(n), equal_nan=True)
+                for n in MEASURES]
+        assert all(same), "parallel processes changed a realisation"
 
 
 def test_ensemble_needs_a_damage_model(tmp_path, capsys):

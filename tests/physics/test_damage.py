@@ -114,7 +114,8 @@ def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretc
         assert change < 1e-12, f"the interior load changed by {change:.1e} (tol 1e-12)"
         expected = dr.damage_after(0.0, t, n_act, kept, c_g, r_s, multiplier)
         worst = max(worst, np.abs(st.dcbrt[inner] ** 3 - expected).max())
-    print(f"{multiplier}, stretch {stretch}, R_s {length}: largest |D - closed form| = {worst:.2e}; "
+    print(f"{multiplier}, stretch {stretch}, R_s {length}: "
+          f"largest |D - closed form| = {worst:.2e}; "
           f"D = 1 in {np.sum(st.dcbrt[inner] == 1)} of {inner.sum()} particles")
     assert worst < 1e-12, f"D differs from the closed form of eq. 21 by {worst:.2e} (tol 1e-12)"
     assert np.array_equal(st.n_active[inner], n_act) and np.all(st.dcbrt <= 1.0)
