@@ -11,7 +11,7 @@ from scipy import stats
 from sphinxpy import core, probes
 from sphinxpy.deck import parse_deck_text
 from sphinxpy.physics import damage_reference as dr
-from sphinxpy.physics.damage import OPTIONS, PUBLISHED, resolved
+from sphinxpy.physics.damage import OPTIONS, resolved
 from sphinxpy.physics.damage_setup import youngs_modulus
 from sphinxpy.physics.flaws import FlawSet
 from sphinxpy.run import Simulation
@@ -80,22 +80,31 @@ def test_strain_activation_divides_thresholds_and_load_by_youngs_modulus():
         "in the undisturbed interior both activations see the same flaws"
 
 
+#: The published choices (coupling, separation, activation, multiplier, R_s): the paper's
+#: (Wingate et al. 1997), Benz & Asphaug (1995), Spheral's GradyKippTensorDamage; the
+#: threshold and cut-off models take the paper's where they have none.
+PUBLISHED_CHOICES = {
+    "sphsf": ("yield", "pressure-sum", "stress", "count", "volume"),
+    "benz-asphaug": ("deviator", "exclude", "strain", "count", "volume"),
+    "grady-kipp": ("deviator", "none", "strain", "fraction", "support"),
+    "cagnoux-glenn": ("yield", "pressure-sum", "stress", "count", "volume"),
+    "min-pressure": ("deviator", "pressure-sum", "stress", "count", "volume"),
+}
+
+
 @pytest.mark.parametrize("model,constants", [
     ("sphsf", SPHSF), ("benz-asphaug", BENZ), ("grady-kipp", BENZ),
     ("cagnoux-glenn", "spall_stress = 20 kbar"), ("min-pressure", "p_min = 20 kbar")])
 def test_auto_options_are_the_published_choices(model, constants):
-    """With every option auto, a deck takes its model's published choices: the paper's for
-    SPHSF (yield coupling, pressure-sum separation, stress activation, count multiplier,
-    R_s = volume^(1/d)), Benz-Asphaug's, Spheral's Grady-Kipp (strain, active fraction, support
-    radius, no separation); C_g = 0.4 c and ten flaws kept by default; the run's controls
-    carry the resolved choice."""
+    """With every option auto, a deck takes its model's published choices, and the run's
+    controls carry them; C_g = 0.4 c and ten flaws kept by default."""
     sim = bar(model=model, constants=constants, strength="epp")
-    for k, option in enumerate(OPTIONS):
-        expected = PUBLISHED[model][k] or PUBLISHED["sphsf"][k]
+    for option, expected in zip(OPTIONS, PUBLISHED_CHOICES[model]):
         assert resolved(sim.deck, option) == expected, (model, option)
-    assert PUBLISHED["sphsf"] == ("yield", "pressure-sum", "stress", "count", "volume")
+        assert getattr(sim.controls, f"damage_{option}") == expected, (model, option)
     section = sim.deck.section("damage")
-    assert section["crack_speed"] == 0.4 and section["keep"] == 10
+    assert section["crack_speed"] == 0.4 and sim.controls.crack_speed == 0.4
+    assert section["keep"] == 10
 
 
 def test_grady_kipp_has_benz_asphaug_flaws_and_grows_by_the_active_fraction():
