@@ -18,7 +18,7 @@ a 0.4 cm target, the issue's case) and a triangular pulse for the spall strength
   tension at which eq. 21 with the flaws of the first particle to fail reaches D = 1 under
   the undamaged tension history, and the pull-back gives it within 15 %.
 * Convergence: the plane's position at dx, dx/2, dx/4 (minimum pressure, whose threshold does
-  not depend on the particles, without strength).
+  not depend on the particles, without strength) and, with strength, at dx/4, dx/8, dx/16.
 """
 
 import numpy as np
@@ -216,17 +216,22 @@ def test_spall_strength_from_the_pullback_of_a_triangular_pulse():
 
 
 @pytest.mark.slow
-def test_spall_plane_converges_with_resolution():
-    """decks/spall_1d_min_pressure.deck without strength (one wave speed; the release waves
-    meet in the middle of the target) at dx, dx/2, dx/4: the first particles to fail are
-    centred ever closer to one position.  Measured: 0.1990, 0.2005, 0.20025 cm (changes
-    1.5e-3, 2.5e-4 cm; dx/8 gives 0.20047).  With strength the elastic release fronts sharpen
-    with the resolution and the plane drifts (0.199, 0.1985, 0.1961 cm): that case needs
-    finer spacings to converge."""
+@pytest.mark.parametrize("strength,spacings", [("none", (DX, DX / 2, DX / 4)),
+                                               ("epp", (DX / 4, DX / 8, DX / 16))])
+def test_spall_plane_converges_with_resolution(strength, spacings):
+    """decks/spall_1d_min_pressure.deck at three spacings: the first particles to fail are
+    centred ever closer to one position (the last change below DX/4 = 5e-4 cm and smaller
+    than the one before).  Without strength (one wave speed; the release waves meet in the
+    middle of the target) at dx, dx/2, dx/4 -- measured 0.1990, 0.2005, 0.20025 cm.  With
+    strength (epp) the elastic release fronts sharpen with the resolution and the plane
+    drifts at the coarse spacings (0.1990, 0.1985, 0.19625 cm at dx, dx/2, dx/4); from dx/4
+    on it converges: 0.19625, 0.19687, 0.19712 cm at dx/4, dx/8, dx/16 (changes 6.2e-4,
+    2.5e-4 cm)."""
     planes = []
-    for dx in (DX, DX / 2, DX / 4):
+    for dx in spacings:
         text = deck_text("spall_1d_min_pressure", ("dx = 0.002 cm", f"dx = {dx} cm"),
-                         ("stop = 3.0 us", "stop = 1.4 us"), ("strength = epp", "strength = none"))
+                         ("stop = 3.0 us", "stop = 1.4 us"),
+                         ("strength = epp", f"strength = {strength}"))
         first = []
 
         def sample(sim):
@@ -236,8 +241,8 @@ def test_spall_plane_converges_with_resolution():
         _, x0, _, _ = run(text, 1.4, sample)
         planes.append(float(x0[first[0]].mean()))
     steps = np.abs(np.diff(planes))
-    print(f"first failures at dx, dx/2, dx/4 centred at {np.round(planes, 5)} cm; "
-          f"changes {np.round(steps, 5)} cm")
+    print(f"strength {strength}: first failures at dx = {spacings} cm centred at "
+          f"{np.round(planes, 5)} cm; changes {np.round(steps, 5)} cm")
     assert steps[1] < steps[0] and steps[1] < DX / 4, f"no convergence: {planes}"
 
 
