@@ -18,6 +18,7 @@ from sphinxpy.io.restart import (FORMAT_NAME, FORMAT_VERSION, RestartError, late
                               read_restart, restart_name, restore, write_restart)
 from sphinxpy.run import Simulation
 from sphinxpy.physics import layout
+from sphinxpy.physics.registry import Ragged
 from sphinxpy.units import INTERNAL_UNITS
 
 DX = 0.01
@@ -416,7 +417,10 @@ def test_documentation_covers_the_file(tmp_path, started):
         for key in f.attrs:
             assert f"| `{key}` |" in text, f"root attribute {key} is not documented"
         for fd in ALL_FIELDS:
-            if fd.kept:
+            if isinstance(fd, Ragged):             # always kept, offsets and values
+                for name in (fd.start, fd.name):
+                    assert f"| `{name}` |" in text, f"particle array {name} not documented"
+            elif fd.kept:
                 assert f"| `{fd.name}` |" in text, f"particle array {fd.name} not documented"
         for group in ("deck", "particles", "materials", "diagnostics/reference", "rng"):
             assert group in f and f"/{group}" in text, group
