@@ -105,6 +105,9 @@ module sph_codes
  integer, parameter :: h_mode_fixed = 0
  integer, parameter :: h_mode_density = 1
  integer, parameter :: h_mode_rate = 2
+ integer, parameter :: geometry_cartesian = 0
+ integer, parameter :: geometry_cylindrical = 1
+ integer, parameter :: geometry_spherical = 2
  integer, parameter :: damage_coupling_yield = 1
  integer, parameter :: damage_coupling_yield_shear = 2
  integer, parameter :: damage_coupling_deviator = 3
@@ -130,8 +133,9 @@ module sph_codes
  ! time-step votes (the limiter reported)
  integer, parameter :: vote_courant = 1
  integer, parameter :: vote_acceleration = 2
- integer, parameter :: vote_damage = 3
- integer, parameter :: n_votes = 3
+ integer, parameter :: vote_hoop = 3
+ integer, parameter :: vote_damage = 4
+ integer, parameter :: n_votes = 4
  ! per-particle checks (0: the particle is fine)
  integer, parameter :: check_x = 1   !< x finite
  integer, parameter :: check_v = 2   !< v finite

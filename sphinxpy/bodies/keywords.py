@@ -113,6 +113,11 @@ BODY = Section(
                      default_doc="+z", example="0.0"),
         vector_param("spin_center", "Centre of the spin.", "length",
                      default_doc="the body's centre of mass", example="0.0"),
+        _real("radial_velocity", "Speed away from radial_center (negative: towards it), added "
+              "to the velocity: a converging or diverging flow (Noh's implosion).", "velocity",
+              example="-1.0"),
+        vector_param("radial_center", "Centre of the radial velocity.", "length",
+                     default_doc="the body's center (a box: its lower corner)", example="0.0"),
     ))
 
 RESOLUTION = Section("resolution", "Particle lattice.", required=True, frozen=True, params=(
@@ -122,11 +127,15 @@ RESOLUTION = Section("resolution", "Particle lattice.", required=True, frozen=Tr
 ))
 
 DOMAIN = Section(
-    "domain", "Bounding box of the run: a particle leaving it stops the run "
-    "with a diagnostic and a checkpoint (default: unbounded).",
+    "domain", "Bounding box of the run (default: unbounded) and what happens to a particle "
+    "that leaves it.",
     increasing=(("lower", "upper"),), params=(
         vector_param("lower", "Lower corner of the domain.", "length",
                 example="-10.0"),
         vector_param("upper", "Upper corner of the domain (> lower).", "length",
                 example="10.0"),
+        Param("leave", "choice", "A particle that leaves the box: stop (the run stops with a "
+              "diagnostic and a checkpoint) or remove (it is taken out of the run with its "
+              "mass and energy, which history.csv books as removed_mass and removed_energy).",
+              default="stop", choices=("stop", "remove")),
     ))

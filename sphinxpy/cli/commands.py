@@ -78,7 +78,7 @@ def cmd_check(args) -> int:
     from sphinxpy.materials import MaterialTable
     from sphinxpy.physics import active_packages
     from sphinxpy.run import event_times
-    from sphinxpy.run.setup import density_notes
+    from sphinxpy.run.setup import check_body_states, density_notes
     deck = _load_deck(args.deck, args.set)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SetupWarning)
@@ -86,10 +86,12 @@ def cmd_check(args) -> int:
     notes = [str(w.message) for w in caught] + density_notes(deck, mats)
     tm, hydro, visc = deck.section("time"), deck.section("hydro"), deck.section("viscosity")
     parts, body_lines = bodies.checked_bodies(deck)
+    check_body_states(deck, mats, parts)
     n = sum(bp.x.shape[0] for _, bp in parts)
     print(f"deck        {deck.path}")
     print(f"title       {deck.section('title').label}")
-    print(f"geometry    {deck.ndim}d, method {deck.section('method').label}")
+    print(f"geometry    {deck.section('geometry')['dimension']}, method "
+          f"{deck.section('method').label}")
     print(f"particles   {n}  ({len(deck.bodies)} bodies, {len(mats)} materials)")
     print("\n".join(body_lines))
     for name, eos, model in zip(mats.names, mats.models("eos"), mats.models("strength")):
@@ -117,8 +119,9 @@ def _execute(sim, folder, args, resume: bool) -> int:
         sim.run(folder, progress=not args.quiet, resume=resume)
     except RunFailure as failure:
         print(f"sphinxpy: {failure}", file=sys.stderr)
-        print(f"sphinxpy: last state written to {out} (particles_failed.vtp, "
-              f"restart_failed.h5, failure.txt)", file=sys.stderr)
+        written = [name for name in ("particles_failed.vtp", "restart_failed.h5", "failure.txt")
+                   if (out / name).exists()]
+        print(f"sphinxpy: last state written to {out} ({', '.join(written)})", file=sys.stderr)
         return EXIT_RUN_FAILED
     except RunInterrupted as stop:
         last = latest_restart(out)
@@ -193,7 +196,8 @@ def cmd_info(args) -> int:
     print(f"numpy       {numpy.__version__}")
     print(f"platform    {platform.platform()}, {os.cpu_count()} cpus")
     print(f"openmp      {core.threads()} threads (OMP_NUM_THREADS="
-          f"{os.environ.get('OMP_NUM_THREADS', 'unset')})")
+          f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, OMP_WAIT_POLICY="
+          f"{os.environ.get('OMP_WAIT_POLICY', 'unset')})")
     print(f"compiler    {core.build_info()}")
     return 0
 

@@ -4,7 +4,9 @@
 [us] and what limited it, the particle count, the wall-clock time since the run (or this
 restart of it) began [s], mass [g], momentum [g cm/us], kinetic, internal, package (e.g.
 the gravitational potential energy that a package declares as ``extra_energy``) and total
-energy [g cm^2/us^2], the relative drift of the total energy since t = 0, then the kinetic
+energy [g cm^2/us^2], the relative drift of the total energy since t = 0 (the energy of
+removed particles counted in), the mass [g] and energy [g cm^2/us^2] removed so far with
+particles that left the domain (deck ``domain leave = remove``), then the kinetic
 and internal energy of each material [g cm^2/us^2] (``kinetic_<label>``,
 ``internal_<label>``).
 
@@ -16,6 +18,9 @@ free-surface velocimeter would.  With strength it adds the total stress
 sigma = -p I + S [Mbar] (Voigt order, tension positive) and the equivalent plastic strain,
 and the temperature [K] when a material has a thermal strength model.
 
+Both are in the internal cm-g-us units whatever the deck's ``units``, and labelled: the
+run folder's ``units.csv`` (:func:`write_units`) gives the unit of every column of both.
+
 Rows at times between two steps are interpolated linearly in time between the states
 before and after the step (:mod:`sphinxpy.run.records`), so fine records do not shorten
 the time step.
@@ -23,19 +28,34 @@ the time step.
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
 
 __all__ = ["diagnostics", "find_tracers", "CsvSeries", "HISTORY_COLUMNS", "history_columns",
-           "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows"]
+           "history_values", "history_row", "tracer_columns", "tracer_values", "tracer_rows",
+           "column_unit", "write_units", "UNITS_FILE"]
 
 HISTORY_COLUMNS = ("t", "step", "dt", "limiter", "particles", "wall", "mass", "px", "py", "pz",
-                   "kinetic", "internal", "package", "total", "energy_drift")
+                   "kinetic", "internal", "package", "total", "energy_drift", "removed_mass",
+                   "removed_energy")
 _SUMS = ("mass", "px", "py", "pz", "kinetic", "internal", "package", "total")
+_REMOVED = ("removed_mass", "removed_energy")
 _TRACER_BASE = ("t", "tracer", "id", "x", "y", "z", "vx", "vy", "vz", "rho", "p", "e")
 _STRESS = tuple(f"sigma_{c}" for c in ("xx", "yy", "zz", "xy", "yz", "xz"))
+UNITS_FILE = "units.csv"
+_ENERGY = "g cm^2/us^2"
+#: Unit of each column of history.csv and tracers.csv ("1": a pure number, "": text).
+_UNITS = {"t": "us", "step": "1", "dt": "us", "limiter": "", "particles": "1", "wall": "s",
+          "mass": "g", "px": "g cm/us", "py": "g cm/us", "pz": "g cm/us", "kinetic": _ENERGY,
+          "internal": _ENERGY, "package": _ENERGY, "total": _ENERGY, "energy_drift": "1",
+          "tracer": "", "id": "1", "x": "cm", "y": "cm", "z": "cm", "vx": "cm/us",
+          "vy": "cm/us", "vz": "cm/us", "rho": "g/cm^3", "p": "Mbar", "e": "cm^2/us^2",
+          "eps_p": "1", "temperature": "K", "removed_mass": "g", "removed_energy": _ENERGY,
+          } | {name: "Mbar" for name in _STRESS}
 
 
 def diagnostics(st, controls=None) -> dict[str, float]:
@@ -67,7 +87,8 @@ def history_values(sim) -> dict[str, np.ndarray]:
     st, nmat = sim.state, len(sim.materials)
     d = diagnostics(st, sim.controls)
     speed2 = np.einsum("ij,ij->i", st.v, st.v)
-    return {"sums": np.array([d[k] for k in _SUMS]),
+    return {"sums": np.array([d[k] for k in _SUMS]
+                             + [sim.removed("mass"), sim.removed("energy")]),
             "kinetic": np.bincount(st.mat, 0.5 * st.m * speed2, minlength=nmat),
             "internal": np.bincount(st.mat, st.m * st.e, minlength=nmat)}
 
@@ -76,13 +97,15 @@ def history_row(sim, t: float, values: dict, step: int, wall: float) -> list:
     """One history.csv line: time t [us], the interpolated ``values`` of
     :func:`history_values`, the step count and the wall-clock time [s]."""
     st = sim.state
-    sums = dict(zip(_SUMS, values["sums"]))
+    sums = dict(zip(_SUMS + _REMOVED, values["sums"]))
     ref = sim.reference["total"]
-    drift = (sums["total"] - ref) / abs(ref) if ref else sums["total"]
+    kept = sums["total"] + sums["removed_energy"]
+    drift = (kept - ref) / abs(ref) if ref else kept
     per_material = [f"{v:.15g}" for pair in zip(values["kinetic"], values["internal"])
                     for v in pair]
     return ([f"{t:.15g}", step, f"{st.dt:.6g}", sim.limiter, st.n, f"{wall:.3f}"]
-            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"] + per_material)
+            + [f"{sums[k]:.15g}" for k in _SUMS] + [f"{drift:.6g}"]
+            + [f"{sums[k]:.15g}" for k in _REMOVED] + per_material)
 
 
 def find_tracers(deck, st) -> list[tuple[str, int]]:
@@ -140,19 +163,37 @@ def tracer_rows(tracers, t: float, values: dict) -> list[list]:
     return rows
 
 
+def column_unit(name: str) -> str:
+    """The unit of a history.csv or tracers.csv column (``kinetic_<material>``: energy)."""
+    kind = name.split("_", 1)[0]
+    return _UNITS[name] if name in _UNITS else _UNITS[kind]
+
+
+def write_units(path: Path, tables: dict) -> None:
+    """Write ``units.csv``: ``file,column,unit`` for every column of ``tables``
+    (file name -> its columns)."""
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(("file", "column", "unit"))
+        out.writerows((file, name, column_unit(name)) for file, columns in tables.items()
+                      for name in columns)
+
+
 class CsvSeries:
     """A CSV time series (first column t), flushed after every write.
 
-    With ``after`` (a restart time) the lines of an existing file up to that
-    time are kept and the series continues; otherwise it starts anew.
+    With ``after`` (a restart time) the complete lines of an existing file up to that
+    time are kept and the series continues (a last line cut short by a write that failed,
+    e.g. on a full disk, is dropped); otherwise it starts anew.
     """
 
     def __init__(self, path: Path, columns, after: float | None = None):
         kept = []
         if after is not None and path.exists():
-            with path.open(newline="") as old:
-                rows = list(csv.reader(old))[1:]
-            kept = [r for r in rows if r and float(r[0]) <= after]
+            text = path.read_text(encoding="utf-8", errors="replace")
+            rows = list(csv.reader(io.StringIO(text[:text.rfind("\n") + 1])))[1:]
+            kept = [r for r in rows if len(r) == len(columns) and float(r[0]) <= after]
+        self.path = path
         self._file = open(path, "w", newline="")
         self._csv = csv.writer(self._file)
         self._csv.writerow(columns)
@@ -163,4 +204,8 @@ class CsvSeries:
         self._file.flush()
 
     def close(self) -> None:
-        self._file.close()
+        """Close the file; every row was flushed when written, so a close that fails
+        (its buffer holding only the rows whose write already failed) is not reported
+        again."""
+        with contextlib.suppress(OSError):
+            self._file.close()

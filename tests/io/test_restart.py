@@ -417,11 +417,9 @@ def test_documentation_covers_the_file(tmp_path, started):
         for key in f.attrs:
             assert f"| `{key}` |" in text, f"root attribute {key} is not documented"
         for fd in ALL_FIELDS:
-            if isinstance(fd, Ragged):             # always kept, offsets and values
-                for name in (fd.start, fd.name):
-                    assert f"| `{name}` |" in text, f"particle array {name} not documented"
-            elif fd.kept:
-                assert f"| `{fd.name}` |" in text, f"particle array {fd.name} not documented"
+            names = [fd.start, fd.name] if isinstance(fd, Ragged) else [fd.name] * fd.kept
+            for name in names:
+                assert f"| `{name}` |" in text, f"particle array {name} not documented"
         for group in ("deck", "particles", "materials", "diagnostics/reference", "rng"):
             assert group in f and f"/{group}" in text, group
 
