@@ -79,17 +79,20 @@ def test_no_damage_in_compression():
             "damage under compression"
 
 
-@pytest.mark.parametrize("multiplier,stretch", [("count", 0.01), ("fraction", 0.01),
-                                                ("count", 0.025)])
-def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretch):
+@pytest.mark.parametrize("multiplier,stretch,length", [
+    ("count", 0.01, "volume"), ("fraction", 0.01, "volume"), ("count", 0.025, "volume"),
+    ("count", 0.01, "h"), ("fraction", 0.01, "support")])
+def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretch, length):
     """A bar stretched by 1 % (sigma_1 = -P ~ 1.7 GPa, among the thresholds of 0 .. 3 GPa) or
     2.5 % (~4 GPa, above all of them), constant in the interior: the flaws below the load
     activate at once and D = min((n C_g t/R_s)^3, n_act/n_stored) exactly
     (damage_reference.damage_after), n = n_act (count) or n_act/n_stored (fraction); with the
-    paper's yield coupling, no strength and no separation nothing acts back on the stress.
+    paper's yield coupling, no strength and no separation nothing acts back on the stress;
+    R_s the particle size (the paper), h or the support radius 2 h (length option).
     Every interior particle to 1e-12 at several times; above all thresholds, every one reaches
     D = 1."""
-    sim = bar(rho=(1 - stretch) * RHO0, options=f"multiplier = {multiplier}  separation = none")
+    sim = bar(rho=(1 - stretch) * RHO0,
+              options=f"multiplier = {multiplier}  separation = none  length = {length}")
     st = sim.state
     inner = interior(st)
     load = st.sigma1[inner].copy()
@@ -103,7 +106,7 @@ def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretc
     else:
         assert np.array_equal(n_act, kept), "the load should exceed every threshold"
     c_g = dr.crack_speed(st.cs[inner], 0.4)
-    r_s = (st.m / st.rho)[inner]
+    r_s = {"volume": st.m / st.rho, "h": st.h, "support": 2.0 * st.h}[length][inner].copy()
     worst = 0.0
     for t in (0.002, 0.005, 0.01, 0.03, 0.1):
         sim.advance_to(t)
@@ -111,7 +114,8 @@ def test_eq21_matches_its_closed_form_under_sustained_tension(multiplier, stretc
         assert change < 1e-12, f"the interior load changed by {change:.1e} (tol 1e-12)"
         expected = dr.damage_after(0.0, t, n_act, kept, c_g, r_s, multiplier)
         worst = max(worst, np.abs(st.dcbrt[inner] ** 3 - expected).max())
-    print(f"{multiplier}, stretch {stretch}: largest |D - closed form| = {worst:.2e}; "
+    print(f"{multiplier}, stretch {stretch}, R_s {length}: "
+          f"largest |D - closed form| = {worst:.2e}; "
           f"D = 1 in {np.sum(st.dcbrt[inner] == 1)} of {inner.sum()} particles")
     assert worst < 1e-12, f"D differs from the closed form of eq. 21 by {worst:.2e} (tol 1e-12)"
     assert np.array_equal(st.n_active[inner], n_act) and np.all(st.dcbrt <= 1.0)
@@ -190,12 +194,14 @@ def test_benz_asphaug_exclusion_carries_neither():
     assert abs(left - 100.0) < 1.0 and abs(right) < 1.0
 
 
-def test_deviator_coupling_scales_tension_and_deviator():
-    """Benz-Asphaug coupling: a particle of damage D feels (1 - D) P in tension; compression is
-    not scaled.  Measured on the stretched and the compressed bar with D set to 0.5."""
-    for rho, scaled in ((0.99 * RHO0, 0.5), (1.01 * RHO0, 1.0)):
-        ref = bar(rho=rho, options="coupling = deviator").state.p.copy()
-        sim = bar(rho=rho, options="coupling = deviator")
+@pytest.mark.parametrize("coupling,factor", [("deviator", 0.5), ("randles", 0.75)])
+def test_coupling_scales_tension_not_compression(coupling, factor):
+    """Benz-Asphaug coupling: a particle of damage D feels (1 - D) P in tension, Randles'
+    (1 - D^2) P; compression is not scaled.  Measured on the stretched and the compressed bar
+    with D set to 0.5."""
+    for rho, scaled in ((0.99 * RHO0, factor), (1.01 * RHO0, 1.0)):
+        ref = bar(rho=rho, options=f"coupling = {coupling}").state.p.copy()
+        sim = bar(rho=rho, options=f"coupling = {coupling}")
         sim.state.dcbrt[:] = 0.5 ** (1 / 3)
         core.derivatives(sim.state, sim.controls, sim.materials)
         ratio = sim.state.p / ref
@@ -268,3 +274,60 @@ def test_restart_in_the_middle_of_fracture_continues_bitwise(tmp_path):
     resumed.run(tmp_path / "resumed", progress=False, resume=True)
     assert resumed.state.step == full.state.step
     assert_states_equal(full.state, resumed.state, "differs after the restart")
+
+
+def test_yield_coupling_removes_the_deviator_of_fully_damaged_material():
+    """The paper's coupling: with strength (epp), a fully damaged particle's deviator is
+    returned to (1 - D) Y = 0 by the next step; a half damaged one's von Mises stress is at
+    most Y/2; the pressure is the EOS's."""
+    from sphinxpy.tensors import von_mises
+    strong = SPHSF.replace("sigma_u = 0", "sigma_u = 1000 kbar")     # no flaw activates
+    sim = bar(rho=0.995 * RHO0, strength="epp", options="separation = none", constants=strong)
+    st = sim.state
+    st.v[:, 0] = 0.1 * st.x[:, 0]               # stretching: the deviator grows
+    sim.advance_to(0.05)
+    inner = interior(st)
+    y0 = sim.materials.constant("strength", "yield")[0]
+    assert von_mises(st.s)[inner].max() > 0.9 * y0, "the bar should yield"
+    st.dcbrt[inner] = np.where(st.x[inner, 0] > 0, 1.0, 0.5 ** (1 / 3))
+    core.advance(st, sim.controls, sim.materials, 1.0, 2)
+    vm = von_mises(st.s)
+    full, half = inner & (st.x[:, 0] > 0.05), inner & (st.x[:, 0] < -0.05)
+    print(f"von Mises / Y: D = 1 {vm[full].max() / y0:.2e}, D = 0.5 {vm[half].max() / y0:.4f}")
+    assert np.all(vm[full] == 0.0) and vm[half].max() <= 0.5 * y0 * (1 + 1e-12)
+
+
+def test_yield_shear_coupling_halves_hookes_law_at_half_damage():
+    """yield-shear: the elastic rate 2 mu dev(eps_dot) of eq. 12 is scaled by 1 - D; from S = 0
+    under a uniform strain rate (no rotation term) dS/dt at D = 0.5 is half that at D = 0."""
+    rates = []
+    for d in (0.0, 0.5):
+        sim = bar(rho=RHO0, strength="epp", options="coupling = yield-shear")
+        st = sim.state
+        st.v[:, 0] = 0.001 * st.x[:, 0]
+        st.dcbrt[:] = d ** (1 / 3)
+        core.derivatives(st, sim.controls, sim.materials)
+        rates.append(st.dsdt[interior(st)].copy())
+    ratio = rates[1][:, 0] / rates[0][:, 0]
+    assert np.abs(rates[0][:, 0]).min() > 0 and np.allclose(ratio, 0.5, rtol=1e-12, atol=0), \
+        f"ratio {ratio.min()} .. {ratio.max()} (expected 0.5)"
+
+
+def test_h_reduction_shrinks_the_sums_of_damaged_particles():
+    """separation = h-reduction (Randles et al. 1995): the pair sums of fully damaged particles
+    use 0.8 h (2D disc: fewer neighbours inside the support), h itself is kept; pressure-sum
+    leaves the support alone."""
+    from helpers import DECKS
+    counts = {}
+    for separation in ("h-reduction", "pressure-sum"):
+        text = (DECKS / "impact_2d_fragments.deck").read_text().replace(
+            "damage   seed = 1", f"damage   seed = 1  separation = {separation}")
+        sim = Simulation(parse_deck_text(text, filename="h.deck"))
+        sim.state.dcbrt[:] = 1.0
+        sim.state.v[:] = 0.0
+        h = sim.state.h.copy()
+        core.derivatives(sim.state, sim.controls, sim.materials)
+        assert np.array_equal(sim.state.h, h)
+        counts[separation] = np.median(sim.state.nneigh)
+    print(f"median neighbours: {counts}")
+    assert counts["h-reduction"] < 0.9 * counts["pressure-sum"]   # 20 against 24 measured
