@@ -285,6 +285,7 @@ def test_yield_coupling_removes_the_deviator_of_fully_damaged_material():
     sim = bar(rho=0.995 * RHO0, strength="epp", options="separation = none", constants=strong)
     st = sim.state
     st.v[:, 0] = 0.1 * st.x[:, 0]               # stretching: the deviator grows
+    sim.start()                                 # derivatives and watchdog of the moving bar
     sim.advance_to(0.05)
     inner = interior(st)
     y0 = sim.materials.constant("strength", "yield")[0]
