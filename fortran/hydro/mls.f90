@@ -203,11 +203,12 @@ contains
   integer, intent(inout) :: used(n)           !< basis order used per particle
   type(pair_rule), intent(in) :: rule         !< pairs cut by damage or broken bonds
   real(dp) :: dx(3), xi(3), p(max_basis), amat(max_basis,max_basis), &
-              damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), r2, hij, w, gw(3), w0, wsum, &
+              damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), w, gw(3), w0, wsum, &
               kappa, rowsum
   real(dp), allocatable :: hot(:,:)
   integer(i8) :: k
   integer :: i, j, a, b, nn
+  logical :: counts
 
   kappa = kc%grad_norm
   ! What the pair loops read of a neighbour (rows x, v, h, m), with the ghosts' columns.
@@ -218,7 +219,7 @@ contains
   hot(8,1:n) = m
   call ghost_columns(gl, n, hot, [1], [4])
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,r2,hij,w,gw,w0,wsum,rowsum) &
+  !$omp private(j,k,a,b,nn,dx,xi,p,amat,damat,lv,gphi,dv,w,gw,w0,wsum,rowsum,counts) &
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, kc, m, mb, n, ndim, ng, nneigh) &
   !$omp shared(nstart, order, rates, rho, summation, used, v, x, rule, kappa)
   do i = 1, n
@@ -232,12 +233,8 @@ contains
    nn = 0
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
-    call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
-    if (.not. pair_inside(kc, r2, hij)) cycle
-    if (rule%active) then
-     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
-    endif
-    call pair_w_gradient(kc, dx, r2, hij, w, gw)
+    call mls_pair(kc, rule, i, j, x(:,i), hot(1:3,j), h(i), hot(7,j), dx, w, gw, counts)
+    if (.not. counts) cycle
     nn = nn + 1
     wsum = wsum + hot(8,j)*w
     xi = -dx/h(i)
@@ -263,12 +260,8 @@ contains
     rowsum = 0.0_dp
     do k = nstart(i), nstart(i+1) - 1
      j = nlist(k)
-     call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
-     if (.not. pair_inside(kc, r2, hij)) cycle
-     if (rule%active) then
-      if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
-     endif
-     call pair_w_gradient(kc, dx, r2, hij, w, gw)
+     call mls_pair(kc, rule, i, j, x(:,i), hot(1:3,j), h(i), hot(7,j), dx, w, gw, counts)
+     if (.not. counts) cycle
      gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), -dx/h(i), w, gw)
      rowsum = rowsum + sqrt(gphi(1)*gphi(1) + gphi(2)*gphi(2) + gphi(3)*gphi(3))
     enddo
@@ -282,12 +275,8 @@ contains
    lv = 0.0_dp
    do k = nstart(i), nstart(i+1) - 1
     j = nlist(k)
-    call pair_separation(x(:,i), hot(1:3,j), h(i), hot(7,j), dx, r2, hij)
-    if (.not. pair_inside(kc, r2, hij)) cycle
-    if (rule%active) then
-     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
-    endif
-    call pair_w_gradient(kc, dx, r2, hij, w, gw)
+    call mls_pair(kc, rule, i, j, x(:,i), hot(1:3,j), h(i), hot(7,j), dx, w, gw, counts)
+    if (.not. counts) cycle
     gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), -dx/h(i), w, gw)
     dv = hot(4:6,j) - v(:,i)
     do b = 1, 3
@@ -299,6 +288,24 @@ contains
   enddo
   !$omp end parallel do
  end subroutine mls_kinematics
+
+ !> Whether neighbour j enters particle i's MLS sums (inside the support, not cut by damage or
+ !! contact): counts, with dx = x_i - x_j [cm], W_ij [cm^-d] and grad_i W_ij [cm^-(d+1)].
+ pure subroutine mls_pair(kc, rule, i, j, xi, xj, hi, hj, dx, w, gw, counts)
+  type(pair_kernel_t), intent(in) :: kc
+  type(pair_rule), intent(in) :: rule
+  integer, intent(in) :: i, j
+  real(dp), intent(in) :: xi(3), xj(3), hi, hj
+  real(dp), intent(out) :: dx(3), w, gw(3)
+  logical, intent(out) :: counts
+  real(dp) :: r2, hij
+  call pair_separation(xi, xj, hi, hj, dx, r2, hij)
+  w = 0.0_dp
+  gw = 0.0_dp
+  counts = pair_inside(kc, r2, hij)
+  if (counts .and. rule%active) counts = .not. pair_cut(rule, i, j, huge(1.0_dp))
+  if (counts) call pair_w_gradient(kc, dx, r2, hij, w, gw)
+ end subroutine mls_pair
 
  !> Separation dx = x_i - x_j, its square r2 and h_ij = (h_i + h_j)/2 of a pair.
  pure subroutine pair_separation(xi, xj, hi, hj, dx, r2, hij)
