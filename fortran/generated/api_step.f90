@@ -68,7 +68,7 @@ subroutine derivatives(&
  double precision, intent(in), target :: strength_par(15,nmat)
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
- double precision, intent(in) :: ctl_real(2130)
+ double precision, intent(in) :: ctl_real(2131)
  integer, intent(in) :: ctl_int(21)
  double precision, intent(in) :: t
  double precision, intent(out) :: dt
@@ -204,7 +204,7 @@ subroutine advance(&
  double precision, intent(in), target :: strength_par(15,nmat)
  integer, intent(in), target :: damage_id(nmat)
  double precision, intent(in), target :: damage_par(4,nmat)
- double precision, intent(in) :: ctl_real(2130)
+ double precision, intent(in) :: ctl_real(2131)
  integer, intent(in) :: ctl_int(21)
  double precision, intent(inout) :: t, dt
  !f2py intent(in,out) :: t, dt

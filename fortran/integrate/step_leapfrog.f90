@@ -4,8 +4,10 @@
 !!   v^{n+1} = v^{n+1/2} + dt/2 a^{n+1},
 !! and the same half kicks for every (value, rate) pair the packages declare (e, and rho
 !! with the continuity equation, h with dh/dt = (h/d) div v, ...; sph_state's kick list).
-!! With h from the density, h = eta (m'/rho)^(1/d) is set after the second kick (m' = m, or
-!! m / w(r) in a curvilinear geometry: the volume in the plane of the coordinates).
+!! With h from the density, h = eta (c m'/rho)^(1/d) is set after the second kick (m' = m, or
+!! m / w(r) in a curvilinear geometry: the mass in the plane of the coordinates; c = 1 + eps,
+!! the control h_volume, undoes the masses' lattice correction of summation density, so that
+!! c m'/rho is the particle's volume and a lattice at rest keeps h = eta dx).
 !! Non-linear updates are the packages' own half kicks, called before the generic ones so
 !! that they see the state the kick starts from: with strength, S gets the half kicks with
 !! dS/dt of eq. 12 (the forces see the predicted S), each followed by the von Mises
@@ -110,8 +112,8 @@ contains
   do i = 1, ps%n
    if (ctl%has_strength .and. .not. separate) call strength_correct(ps, mt, dt, hs, i)
    call complete_kicks(dt, hs, i)
-   if (h_density) ps%h(i) = ctl%h_factor*(areal_mass(ctl%geometry, ctl%ndim, ctl%h_factor, &
-                                                     ps%m(i), ps%x(:,i), ps%h(i))/ps%rho(i))**dinv
+   if (h_density) ps%h(i) = ctl%h_factor*(ctl%h_volume*areal_mass(ctl%geometry, ctl%ndim, &
+                              ctl%h_factor, ps%m(i), ps%x(:,i), ps%h(i))/ps%rho(i))**dinv
   enddo
   !$omp end parallel do
  end subroutine kick

@@ -79,6 +79,21 @@ def _domain(deck):
     return tuple(box)
 
 
+def _lattice_volume_factor(deck):
+    """1 + eps [1]: a particle's volume over m/rho, for h = eta ((1 + eps) m/rho)^(1/d).
+
+    With summation density the masses of a body are rho V / (1 + eps), eps the kernel's lattice
+    error at h/dx = eta (sphinxpy.run.setup), so m/rho is V/(1 + eps), not the volume V = dx^d;
+    h from m/rho alone would shrink by (1 + eps)^(-1/d) at the first step, and the summation
+    density with it.  The factor is the cubic lattice's (sphinxpy.kernels.lattice_errors); with
+    the continuity equation the masses are rho V and it is 1."""
+    from sphinxpy.kernels import lattice_errors
+    if deck.section("hydro")["density"] != "summation":
+        return 1.0
+    kernel, eta = deck.section("hydro")["kernel"], deck.section("resolution")["h_over_dx"]
+    return 1.0 + lattice_errors(kernel, deck.ndim, eta).density
+
+
 def _check_resolution(deck):
     """Refuse an h_over_dx at which a particle of a lattice has no neighbour (the support
     R h of the deck's kernel within the spacing dx); warn below 1, where its sums have few
@@ -168,6 +183,8 @@ PACKAGE = Package(
                 derive=lambda c: c["h_mode"] == "rate"),
         Control("h_factor", "real", 1.5, "eta in h = eta (m/rho)^(1/d)",
                 from_deck=lambda d: d.section("resolution")["h_over_dx"]),
+        Control("h_volume", "real", 1.0, "1 + eps in h = eta (V/rho)^(1/d), V = (1 + eps) m",
+                from_deck=_lattice_volume_factor),
         Control("cfl", "real", 0.3, "Courant number", from_deck=lambda d: d.section("time")["cfl"]),
         Control("dt_min", "real", 1e-12, "time-step floor [us]",
                 from_deck=lambda d: d.section("time")["dt_min"]),

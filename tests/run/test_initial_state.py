@@ -97,3 +97,46 @@ def test_summation_masses_carry_the_lattice_error():
     st = sim.state
     expected = 1.3 / SIDE[1] * 243.0 / 244.0
     assert np.allclose(st.m, expected, rtol=1e-13, atol=0), f"masses {st.m[:3]}, expected {expected}"
+
+
+@pytest.mark.parametrize("ndim", [1, 2, 3])
+@pytest.mark.parametrize("kernel", ["cubic", "quintic"])
+def test_lattice_at_rest_keeps_its_smoothing_length(kernel, ndim):
+    """With summation density and smoothing = density (h = eta (V/rho)^(1/d)), a gas box at
+    rest inside walls keeps h = h_over_dx dx and the deck's density to 1e-13 over 50 steps
+    (the masses rho V / (1 + eps) once made h drift by (1 + eps)^(-1/d): -4.2e-3 for the cubic
+    at 1.5 dx in 1D)."""
+    sim = Simulation(box_deck(ndim, kernel, "summation", walls=True))
+    sim.start()
+    st = sim.state
+    sim.advance_to(50 * st.dt)
+    dh = np.abs(st.h / (H_OVER_DX[kernel] / SIDE[ndim]) - 1.0).max()
+    drho = np.abs(st.rho / 1.3 - 1.0).max()
+    assert dh < 1e-13 and drho < 1e-13, \
+        f"{kernel} {ndim}D: h off h_over_dx dx by {dh:.2e}, density by {drho:.2e} (tol 1e-13)"
+
+
+@pytest.mark.parametrize("density", ["summation", "continuity"])
+@pytest.mark.parametrize("ndim", [1, 2, 3])
+def test_compressed_state_has_the_smoothing_length_of_its_density(ndim, density):
+    """A gas box driven at 0.3 cm/us into the wall at x = 1: after 30 steps it is compressed
+    (density up more than 1%), and every particle has h = eta (rho_0 dx^d / rho)^(1/d), the
+    lattice volume at the deck's density rho_0 scaled by the compression, to 1e-13."""
+    side, eta = SIDE[ndim], H_OVER_DX["cubic"]
+    lines = [f"geometry {ndim}d", "time stop = 1",
+             f"hydro density = {density} kernel = cubic",
+             f"resolution dx = {1.0 / side}  h_over_dx = {eta}",
+             "material m  eos = ideal-gas  gamma = 1.4",
+             f"body box  material = m  lower = {' '.join(['0'] * ndim)}  "
+             f"upper = {' '.join(['1'] * ndim)}  density = 1.3  pressure = 1.0  "
+             f"velocity = {' '.join(['0.3'] + ['0'] * (ndim - 1))}"]
+    lines += [f"boundary reflect  axis = {a}  position = {p}" for a in AXES[:ndim] for p in (0, 1)]
+    sim = Simulation(parse_deck_text("\n".join(lines) + "\n", filename="piston.deck"))
+    sim.start()
+    sim.advance_to(30 * sim.state.dt)
+    st = sim.state
+    squeeze = st.rho.max() / 1.3 - 1.0
+    assert squeeze > 0.01, f"{ndim}D {density}: density up by only {squeeze:.2e}"
+    expected = eta * (1.3 / side ** ndim / st.rho) ** (1.0 / ndim)
+    dh = np.abs(st.h / expected - 1.0).max()
+    assert dh < 1e-13, f"{ndim}D {density}: h off eta (rho_0 dx^d/rho)^(1/d) by {dh:.2e} (tol 1e-13)"
