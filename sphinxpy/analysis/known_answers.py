@@ -9,10 +9,12 @@ the primary one (what ``sphinxpy converge`` fits orders to):
   colliding streams), the exact Riemann solution: L1(rho), the star pressure and velocity;
 * :class:`HugoniotAnswer`: a 1D plate impact of Mie-Grueneisen bodies, with or without
   elastic-perfectly-plastic strength, the Hugoniot state: sigma_xx, the particle velocity;
-* :class:`NohAnswer`: Noh's implosion in 1D (planar, cylindrical, spherical), the exact
-  solution: L1(rho), the plateau density, the shock radius;
-* :class:`ElasticWaveAnswer`: a 1D impact of one elastic material, the longitudinal wave
-  speed c_L = sqrt((K + 4G/3)/rho) at the deck's tracers: its relative error;
+* :class:`NohAnswer`: Noh's implosion, planar (1D, RZ), cylindrical (1D, a 2D quarter, RZ)
+  or spherical (1D, RZ, a 3D octant), the exact solution: L1(rho), the plateau density, the
+  shock radius;
+* :class:`ElasticWaveAnswer`: a planar impact of one elastic material (1D, or a 2D strip in
+  uniaxial strain), the longitudinal wave speed c_L = sqrt((K + 4G/3)/rho) at the deck's
+  tracers: its relative error;
 * :class:`SwegleAnswer`: a 1D bar in uniform tension, the growth rate of the tensile
   instability from SPH's linear dispersion relation (none for the cures): the rate's error.
 

@@ -20,8 +20,9 @@ def add_parser(sub) -> None:
     from sphinxpy.kernels import KERNELS
     from sphinxpy.physics.method import METHODS
     helptext = ("run a deck with a known answer (ideal-gas shock tube: exact Riemann solution; "
-                "1D plate impact: Hugoniot state; 1D Noh implosion: exact solution; 1D elastic "
-                "impact: wave speed c_L; bar in tension: Swegle growth rate) at several "
+                "1D plate impact: Hugoniot state; Noh implosion, planar, cylindrical or spherical in "
+                "1D, 2D, RZ or 3D: exact solution; 1D or 2D-strip elastic impact: wave speed "
+                "c_L; bar in tension: Swegle growth rate) at several "
                 "resolutions, methods and kernels; table and picture of the error against wall "
                 "time with the observed orders")
     p = sub.add_parser("converge", help=helptext, description=helptext)

@@ -12,9 +12,11 @@ from sphinxpy.analysis.convergence import measure, variant_deck
 from sphinxpy.analysis.known_answers import (ElasticWaveAnswer, NohAnswer, SwegleAnswer,
                                              known_answer)
 from sphinxpy.analysis.noh import noh
-from sphinxpy.deck import read_deck
+from sphinxpy.deck import parse_deck_text, read_deck
 from sphinxpy.kernels import standard_deviation
+from sphinxpy.errors import SetupError
 from sphinxpy.materials import MaterialTable
+from sphinxpy.physics.geometry import GEOMETRIES, ring_weight
 
 from helpers import DECKS
 
@@ -24,37 +26,67 @@ def answer_of(name):
     return known_answer(deck, MaterialTable.from_deck(deck))
 
 
-def noh_particles(symmetry, t, shock_factor=1.0, n=4000):
-    """A fake run: particles on 0 < r < 0.35 cm carrying the exact Noh density at time t, or
-    that of a shock shock_factor times as far out (a wrong run)."""
-    r = (np.arange(n) + 0.5) * 0.35 / n
+def noh_particles(answer, geometry, shock_factor=1.0, spacing=None):
+    """A fake run of a Noh answer in a geometry ('1d', '2d', 'rz', ...): particles on a
+    lattice of the given spacing [cm] (a quarter of the answer's) out to r = 0.35 cm carrying
+    the exact density at the answer's time, or that of a shock shock_factor times as far out
+    (a wrong run), with the masses of their volumes (the ring or shell weight w(r) included)."""
+    ndim, kind = GEOMETRIES[geometry]
+    t, symmetry = answer.t, answer.symmetry
+    dx = spacing or answer.dx / 4.0
+    line = (np.arange(int(round(0.35 / dx))) + 0.5) * dx
+    grids = [line] * ndim
+    if answer.axes == (1,):             # RZ towards the axis: a strip of 8 along x
+        grids[0] = (np.arange(8) + 0.5) * dx
+    mesh = np.meshgrid(*grids, indexing="ij")
+    x = np.zeros((mesh[0].size, 3))
+    for a, g in enumerate(mesh):
+        x[:, a] = g.ravel()
+    r = np.sqrt(np.sum(x[:, list(answer.axes)] ** 2, axis=1))
     rho = noh(r, t * shock_factor, symmetry)["rho"]
     if shock_factor != 1.0:          # the pre-shock flow of the right time
         ahead = r >= 0.5 * (2.0 / 3.0) * t * shock_factor
         rho[ahead] = noh(r[ahead], t, symmetry)["rho"]
-    x = np.zeros((n, 3))
-    x[:, 0] = r
-    return SimpleNamespace(state=SimpleNamespace(x=x, rho=rho))
+    m = rho * dx ** ndim * ring_weight(kind, ndim, x, dx)
+    return SimpleNamespace(state=SimpleNamespace(x=x, rho=rho, m=m))
 
 
-@pytest.mark.parametrize("name,symmetry,density", [("noh_planar_1d", "planar", 4.0),
-                                                   ("noh_cylindrical_1d", "cylindrical", 16.0),
-                                                   ("noh_spherical_1d", "spherical", 64.0)])
-def test_noh_decks_are_recognised_and_exact_data_has_no_error(name, symmetry, density):
-    """The 1D Noh decks: Noh answers of their symmetry (shock at 0.2 cm at 0.6 us, density 4,
-    16, 64); the exact profile has L1(rho) below 1e-2 of the shocked density (the binned
-    shock), plateau and shock errors below 1e-3; a shock 10% too far out shows +10% +-1%."""
+@pytest.mark.parametrize("name,geometry,symmetry,axes,density", [
+    ("noh_planar_1d", "1d", "planar", (0,), 4.0),
+    ("noh_cylindrical_1d", "1d-cylindrical", "cylindrical", (0,), 16.0),
+    ("noh_spherical_1d", "1d-spherical", "spherical", (0,), 64.0),
+    ("noh_cylindrical_2d", "2d", "cylindrical", (0, 1), 16.0),
+    ("noh_cylindrical_rz", "rz", "cylindrical", (1,), 16.0),
+    ("noh_planar_rz", "rz", "planar", (0,), 4.0),
+    ("noh_spherical_3d", "3d", "spherical", (0, 1, 2), 64.0)])
+def test_noh_decks_are_recognised_and_exact_data_has_no_error(name, geometry, symmetry, axes,
+                                                              density):
+    """The Noh decks: Noh answers of their symmetry and radius coordinates (shock at 0.2 cm at
+    0.6 us, density 4, 16, 64); the exact profile has L1(rho) below 1e-2 of the shocked density
+    (the shock inside a particle), plateau error below 1e-3 and shock error below 5% of the
+    profile's bin (a spacing of the deck: 1.25e-3, 3D 6.25e-3); a shock 10% too far out shows
+    +10% +-1%."""
     a = answer_of(name)
-    assert isinstance(a, NohAnswer) and a.symmetry == symmetry
+    assert isinstance(a, NohAnswer) and (a.symmetry, a.axes) == (symmetry, axes), \
+        f"{name}: {type(a).__name__} {getattr(a, 'symmetry', '')} {getattr(a, 'axes', '')}"
     assert a.radius == pytest.approx(0.2, rel=1e-14) and a.shocked == pytest.approx(density)
-    exact = a.errors(noh_particles(symmetry, a.t))
+    spacing = 0.005 if geometry == "3d" else None
+    exact = a.errors(noh_particles(a, geometry, spacing=spacing))
     print(f"{name}: exact data {exact}")
     assert exact["L1(rho)"] < 1e-2 * density, f"L1 {exact['L1(rho)']:.3e} (tol {1e-2 * density:g})"
-    assert abs(exact["plateau"]) < 1e-3 and abs(exact["shock"]) < 1e-3, exact
-    wrong = a.errors(noh_particles(symmetry, a.t, 1.1))
+    tol = 0.05 * a.dx / a.radius        # the binned profile's resolution: 5% of a bin
+    assert abs(exact["plateau"]) < 1e-3 and abs(exact["shock"]) < tol, f"{exact} (tol {tol:.2e})"
+    wrong = a.errors(noh_particles(a, geometry, 1.1, spacing=spacing))
     print(f"{name}: shock 10% out {wrong}")
     assert abs(wrong["shock"] - 0.1) < 0.01, f"shock error {wrong['shock']:+.4f} (expected +0.1)"
     assert wrong["L1(rho)"] > 5 * exact["L1(rho)"], f"L1 {wrong['L1(rho)']:.3e} not detected"
+
+
+def test_noh_deck_too_small_for_the_window_is_a_one_line_error():
+    """decks/noh_spherical_rz.deck (0.9 cm square) is Noh's spherical case in RZ, but its
+    outer faces reach r = 0.3 cm by 0.6 us, inside the compared window: a SetupError saying so."""
+    with pytest.raises(SetupError, match="too short"):
+        answer_of("noh_spherical_rz")
 
 
 def test_noh_planar_run_against_the_exact_solution():
@@ -67,10 +99,12 @@ def test_noh_planar_run_against_the_exact_solution():
     assert errors["L1(rho)"] < 0.2, f"L1(rho) {errors['L1(rho)']:.3e} g/cm^3 (tol 0.2)"
 
 
-def test_elastic_wave_speed_of_the_deck_and_a_wrong_wave():
-    """decks/elastic_wave.deck: c_L = sqrt((gamma P + 4 mu/3)/rho) = 0.642139 cm/us at its four
-    tracers; a wave arriving at exactly c_L has no error, one at 0.95 c_L shows -5% (1e-9)."""
-    a = answer_of("elastic_wave")
+@pytest.mark.parametrize("name", ["elastic_wave", "elastic_wave_2d"])
+def test_elastic_wave_speed_of_the_deck_and_a_wrong_wave(name):
+    """decks/elastic_wave.deck and its 2D strip: c_L = sqrt((gamma P + 4 mu/3)/rho) = 0.642139
+    cm/us at the four tracers; a wave arriving at exactly c_L has no error, one at 0.95 c_L
+    shows -5% (1e-9)."""
+    a = answer_of(name)
     assert isinstance(a, ElasticWaveAnswer) and len(a.stations) == 4
     c_l = np.sqrt((3.0 * 0.25333 + 4.0 * 0.265 / 3.0) / 2.7)
     assert a.c_l == pytest.approx(c_l, rel=1e-14), f"c_L {a.c_l} != {c_l}"
@@ -91,6 +125,44 @@ def test_elastic_wave_run_reaches_c_l():
     err = measure(read_deck(DECKS / "elastic_wave.deck")).errors["c_L"]
     print(f"elastic wave: c_L error {err:+.3e}")
     assert abs(err) < 2e-3, f"c_L off by {err:+.3e} (tolerance 2e-3)"
+
+
+@pytest.mark.slow
+def test_elastic_wave_2d_strip_reaches_c_l():
+    """decks/elastic_wave_2d.deck (a plane-strain strip of 8 rows, periodic in y, dx = 0.01 cm,
+    the default quintic) run by measure(): the front's speed within 2e-3 of c_L, as in 1D
+    (measured -2.0e-4; 53 s of CPU)."""
+    err = measure(read_deck(DECKS / "elastic_wave_2d.deck")).errors["c_L"]
+    print(f"elastic wave 2D: c_L error {err:+.3e}")
+    assert abs(err) < 2e-3, f"c_L off by {err:+.3e} (tolerance 2e-3)"
+
+
+def test_a_strip_with_free_y_faces_has_no_elastic_answer():
+    """The 2D strip without its periodic y faces is not in uniaxial strain: no known answer."""
+    text = (DECKS / "elastic_wave_2d.deck").read_text()
+    text = "\n".join(line for line in text.splitlines() if not line.startswith("boundary"))
+    deck = parse_deck_text(text + "\n", filename="elastic_wave_2d.deck")
+    with pytest.raises(SetupError, match="no known answer"):
+        known_answer(deck, MaterialTable.from_deck(deck))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,resolutions,bounds", [
+    ("noh_cylindrical_2d", (50, 100), (0.10, 0.09, 0.7)),
+    ("noh_cylindrical_rz", (100, 200), (0.03, 0.02, 0.5))])
+def test_noh_2d_and_rz_converge(name, resolutions, bounds):
+    """The cylindrical Noh decks in a 2D quarter and in RZ run by measure() at two
+    resolutions [1/cm]: at the finer one the plateau and shock radius within the bounds (10%
+    and 9% at 100 per cm in 2D; 3% and 2% at the RZ deck's 200), and L1(rho) falls at an
+    observed order above the bound (measured 0.86 in 2D)."""
+    deck = read_deck(DECKS / f"{name}.deck")
+    coarse, fine = (measure(variant_deck(deck, r)).errors for r in resolutions)
+    order = np.log(coarse["L1(rho)"] / fine["L1(rho)"]) / np.log(resolutions[1] / resolutions[0])
+    print(f"{name}: {coarse} -> {fine}, order {order:.2f}")
+    plateau, shock, least = bounds
+    assert abs(fine["plateau"]) < plateau, f"plateau {fine['plateau']:+.2%} (tol {plateau:.0%})"
+    assert abs(fine["shock"]) < shock, f"shock {fine['shock']:+.2%} (tol {shock:.0%})"
+    assert order > least, f"L1(rho) order {order:.2f} (at least {least})"
 
 
 def test_dispersion_relation_limits():

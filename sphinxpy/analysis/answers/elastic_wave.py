@@ -1,6 +1,8 @@
-"""The longitudinal elastic wave of a 1D impact (uniaxial strain): its front runs at
+"""The longitudinal elastic wave of a planar impact (uniaxial strain): its front runs at
 c_L = sqrt((K + 4 G/3)/rho) into the target at rest (e.g. Meyers 1994, Dynamic Behavior of
-Materials, chapter 2).  The known answer of decks/elastic_wave.deck.
+Materials, chapter 2).  The known answer of decks/elastic_wave.deck (1D) and
+decks/elastic_wave_2d.deck (a 2D plane-strain strip whose y faces are periodic or reflecting,
+so that the strain stays uniaxial).
 
 The stations are the deck's tracers in the target.  The arrival at a station is the first time
 its particle velocity (relative to the target) reaches half the particle velocity behind the
@@ -41,7 +43,7 @@ def bulk_modulus(materials, k, body):
 
 
 class ElasticWaveAnswer(KnownAnswer):
-    """The elastic wave speed of a 1D impact of two bodies of one elastic material.
+    """The elastic wave speed of a planar impact of two bodies of one elastic material.
 
     Parameters
     ----------
@@ -68,9 +70,10 @@ class ElasticWaveAnswer(KnownAnswer):
 
     @classmethod
     def from_deck(cls, deck, materials):
-        """The answer of a 1D impact of two boxes of one material with elastic strength, with
-        two or more tracers in the target, or None."""
-        pair = touching_boxes(deck)
+        """The answer of a planar impact (1D, or a 2D strip: :func:`touching_boxes`) of two
+        boxes of one material with elastic strength, with two or more tracers in the target,
+        or None."""
+        pair = touching_boxes(deck, planar_2d=True)
         if pair is None or pair[0]["material"] != pair[1]["material"]:
             return None
         k = materials.index(pair[0]["material"])

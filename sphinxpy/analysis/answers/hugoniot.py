@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sphinxpy.analysis.answers.base import KnownAnswer, touching_boxes
+from sphinxpy.analysis.answers.base import KnownAnswer, touching_materials
 from sphinxpy.errors import SetupError
 
 __all__ = ["HugoniotAnswer"]
@@ -95,12 +95,10 @@ class HugoniotAnswer(KnownAnswer):
     @classmethod
     def from_deck(cls, deck, materials):
         """The answer of a deck that is a 1D plate impact of Mie-Grueneisen bodies, or None."""
-        pair = touching_boxes(deck)
-        if pair is None:
+        found = touching_materials(deck, materials, "gruneisen")
+        if found is None:
             return None
-        ids = [materials.index(b["material"]) for b in pair]
-        if any(materials.models("eos")[k] != "gruneisen" for k in ids):
-            return None
+        pair, ids = found
         strengths = {materials.models("strength")[k] for k in ids}
         if not strengths <= {"none", "epp"} or len(strengths) != 1:
             return None

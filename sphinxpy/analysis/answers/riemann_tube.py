@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sphinxpy.analysis.answers.base import KnownAnswer, touching_boxes
+from sphinxpy.analysis.answers.base import KnownAnswer, touching_materials
 from sphinxpy.analysis.riemann import exact_riemann, star_state
 from sphinxpy.errors import SetupError
 
@@ -46,14 +46,12 @@ class RiemannAnswer(KnownAnswer):
     @classmethod
     def from_deck(cls, deck, materials):
         """The answer of a deck that is a shock tube, or None."""
-        pair = touching_boxes(deck)
-        if pair is None:
+        found = touching_materials(deck, materials, "ideal-gas")
+        if found is None:
             return None
-        ids = [materials.index(b["material"]) for b in pair]
+        pair, ids = found
         gammas = {float(g) for g in materials.constant("eos", "gamma")[ids]}
-        if any(materials.models("eos")[k] != "ideal-gas"
-               or materials.models("strength")[k] != "none"
-               for k in ids) or len(gammas) != 1:
+        if any(materials.models("strength")[k] != "none" for k in ids) or len(gammas) != 1:
             return None
         gamma = gammas.pop()
         states = []
