@@ -102,7 +102,6 @@ module sph_codes
  integer, parameter :: method_mls = 2
  integer, parameter :: density_summation = 0
  integer, parameter :: density_continuity = 1
- integer, parameter :: density_normalised = 2
  integer, parameter :: kernel_cubic = 0
  integer, parameter :: kernel_quintic = 1
  integer, parameter :: kernel_wendland_c2 = 2

@@ -81,7 +81,7 @@ module sph_state
   integer :: method = 0   !< the deck's method
   integer :: mls_order = 0   !< MLS basis order: 1 linear, 2 quadratic
   integer :: ndim = 0   !< number of space dimensions
-  integer :: density = 0   !< density from eq. 7, eq. 1, or eq. 7 over the Shepard sum
+  integer :: density = 0   !< density from eq. 7 or eq. 1
   logical :: continuity = .false.   !< the density follows eq. 1 (integrated)
   integer :: kernel = 0   !< smoothing kernel of the pair sums
   integer :: h_mode = 0   !< how h evolves

@@ -12,12 +12,7 @@
 !!    kernel's reach: the alumina next to the tungsten starts compressed and the
 !!    tungsten stretched.  For bodies of uniform masses on one lattice spacing
 !!    (equal particle volumes) each particle then sums its own density exactly;
-!!    the gradient volumes of the foreign neighbours are m_i/rho_i alike.
-!!    Normalised (shepard), that sum over the Shepard sum of the neighbours'
-!!    volumes on entry, rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij (Randles
-!!    & Libersky 1996, Comput. Methods Appl. Mech. Eng. 139, 375): a free
-!!    surface, whose support lacks its outer part, keeps its density instead of
-!!    eq. 7's deficit;
+!!    the gradient volumes of the foreign neighbours are m_i/rho_i alike;
 !!  - the velocity gradient, from which div v and |curl v|,
 !!    d v^a / d x^b = -sum_j V_j (v_i - v_j)^a dW_ij/dx_i^b,
 !!    with the particle volumes V_j = m_j/rho_j of eq. 11 when the densities
@@ -54,7 +49,7 @@ contains
 
  !> Density (eq. 7) or its rate (eq. 1), div v, |curl v|, (strength) dv/dx (eq. 11), (nb = n) B_i.
  subroutine kinematics(kc, n, ndim, ng, nb, x, v, h, m, nstart, nlist, ghosts, summation, rho, &
-                       drhodt, divv, curlv, nneigh, gradv, bmat, rule, mat, shepard)
+                       drhodt, divv, curlv, nneigh, gradv, bmat, rule, mat)
   type(pair_kernel_t), intent(in) :: kc  !< the run's kernel
   integer, intent(in) :: n, ndim, ng   !< ng = n with strength, else 1 (gradv unused)
   integer, intent(in) :: nb            !< nb = n: renormalise (bmat formed), else 1 (unused)
@@ -70,12 +65,11 @@ contains
   real(dp), intent(out) :: bmat(3,3,nb)     !< correction matrices B_i [1] (nb = n)
   type(pair_rule), intent(in) :: rule       !< pairs cut by damage or broken bonds
   integer, intent(in), optional :: mat(n)   !< materials: summation across contacts (above)
-  logical, intent(in), optional :: shepard  !< summation over the Shepard sum (above)
   real(dp) :: dx(3), dv(3), gw(3), gs(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
-              mj, ms, r2, hij, w, wsum, rhoi, vsum
+              mj, ms, r2, hij, w, wsum, rhoi
   real(dp), allocatable :: hot(:,:)
   integer, allocatable :: matg(:)
-  logical :: with_grad, own_volumes, renorm, by_material, normalised
+  logical :: with_grad, own_volumes, renorm, by_material
   integer(i8) :: k
   integer :: i, j, a, nn
 
@@ -83,19 +77,17 @@ contains
   renorm = nb == n .and. n > 0
   ! gradient volumes m_j/rho_j differ from the sums'
   own_volumes = (with_grad .or. renorm) .and. summation
-  normalised = .false.
-  if (present(shepard)) normalised = shepard .and. summation
   ! What the pair loop reads of a neighbour, packed contiguously.
-  allocate(hot(merge(k_rinv, k_mv, own_volumes .or. normalised),n+ghosts%n))
+  allocate(hot(merge(k_rinv, k_mv, own_volumes),n+ghosts%n))
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
-  !$omp shared(h, hot, m, n, normalised, own_volumes, rho, summation, v, x)
+  !$omp shared(h, hot, m, n, own_volumes, rho, summation, v, x)
   do i = 1, n
    hot(k_x:k_x+2,i) = x(:,i)
    hot(k_v:k_v+2,i) = v(:,i)
    hot(k_h,i) = h(i)
    hot(k_mv,i) = m(i)
    if (.not. summation) hot(k_mv,i) = m(i)/rho(i)   ! volume; the sum wsum is then unused
-   if (own_volumes .or. normalised) hot(k_rinv,i) = 1.0_dp/rho(i)   ! on entry: V_j = m_j/rho_j
+   if (own_volumes) hot(k_rinv,i) = 1.0_dp/rho(i)    ! density on entry, for V_j = m_j/rho_j
   enddo
   !$omp end parallel do
   call ghost_columns(ghosts, n, hot, [k_x], [k_v])
@@ -108,14 +100,11 @@ contains
    allocate(matg(1))
   endif
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp private(j,k,a,nn,mj,ms,gs,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r2,hij,w,wsum,rhoi,vsum) &
+  !$omp private(j,k,a,nn,mj,ms,gs,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r2,hij,w,wsum,rhoi) &
   !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, kc, m, n, ndim, nneigh, nstart) &
-  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x, rule, by_material, matg) &
-  !$omp shared(normalised)
+  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x, rule, by_material, matg)
   do i = 1, n
    wsum = m(i)*self_w(kc, h(i))
-   vsum = 0.0_dp
-   if (normalised) vsum = wsum*hot(k_rinv,i)       ! the Shepard sum's self term
    gv = 0.0_dp
    gl = 0.0_dp
    gm = 0.0_dp
@@ -137,7 +126,6 @@ contains
      if (matg(j) /= matg(i)) ms = m(i)             ! another material: its number density
     endif
     wsum = wsum + ms*w
-    if (normalised) vsum = vsum + mj*hot(k_rinv,j)*w
     if (r2 <= 0.0_dp) cycle
     gs = gw*ms
     gw = gw*mj
@@ -161,7 +149,6 @@ contains
    nneigh(i) = nn
    if (summation) then
     rho(i) = wsum
-    if (normalised) rho(i) = wsum/vsum
     rhoi = 1.0_dp/rho(i)          ! volumes m_j/rho_i
    else
     rhoi = 1.0_dp                 ! volumes m_j/rho_j already in the sums

@@ -20,7 +20,7 @@
 module step_derivs
  use sph_kinds, only: dp, i8
  use sph_codes, only: method_sph, method_stress_difference, method_mls, code_method_mls, &
-                      h_mode_rate, geometry_cartesian, density_normalised
+                      h_mode_rate, geometry_cartesian
  use sph_state, only: particle_state, run_controls, material_table
  use neigh_cells, only: neighbour_list, update_neighbours
  use bnd_ghosts, only: ghost_list, ghost_int_columns
@@ -105,7 +105,7 @@ contains
   if (.not. (fused .or. all_mls)) &
    call kinematics(kc, ps%n, ctl%ndim, ns, nb, ps%x, ps%v, hpair, mw, nl%start, nl%list, gl, &
                    summation, ps%rho, ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, bmat, rule, &
-                   ps%mat, ctl%density == density_normalised)
+                   ps%mat)
   order_used = -1
   ! MLS's stiffness guard: checked in pass 2 (which forms the same row sums) when no pair rule,
   ! ghost or pass-1 velocity gradient makes pass 2's sums differ from pass 1's

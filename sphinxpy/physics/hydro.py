@@ -55,10 +55,8 @@ TIME = Section("time", "Time stepping.", required=True, params=(
 
 HYDRO = Section("hydro", "SPH hydrodynamics options.", params=(
     Param("density", "choice", "summation: rho = sum m W (paper eq. 7); continuity: "
-          "d rho/dt = -rho div v (eq. 1); normalised: eq. 7 over the Shepard sum, rho_i = "
-          "sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij (Randles & Libersky 1996), which keeps a "
-          "free surface at its density (SPH and stress difference only).", default="summation",
-          choices=("summation", "continuity", "normalised")),
+          "d rho/dt = -rho div v (eq. 1).", default="summation",
+          choices=("summation", "continuity")),
     Param("smoothing", "choice", "density: h = eta (m/rho)^(1/d); rate: dh/dt = (h/d) div v; "
           "fixed: constant h.", default="density", choices=("density", "rate", "fixed")),
     Param("kernel", "choice", "Smoothing kernel of every pair sum: cubic B-spline (support "
@@ -94,18 +92,6 @@ def _lattice_volume_factor(deck):
         return 1.0
     kernel, eta = deck.section("hydro")["kernel"], deck.section("resolution")["h_over_dx"]
     return 1.0 + lattice_errors(kernel, deck.ndim, eta).density
-
-
-def _check(deck):
-    """The deck's resolution (:func:`_check_resolution`) and density mode: the normalised
-    summation is a sum of pass 1 of SPH, which MLS does not make."""
-    from sphinxpy.errors import DeckError
-    _check_resolution(deck)
-    hydro = deck.section("hydro")
-    if hydro["density"] == "normalised" and deck.section("method").label == "mls":
-        raise DeckError("hydro: density = normalised is a sum of SPH's pass 1, which method "
-                        "mls does not make", *hydro.site_of("density"), "density",
-                        "use density = summation or continuity with mls")
 
 
 def _check_resolution(deck):
@@ -183,9 +169,8 @@ PACKAGE = Package(
     ),
     controls=(
         Control("ndim", "int", 1, "number of space dimensions", from_deck=lambda d: d.ndim),
-        Control("density", "choice", "summation", "density from eq. 7, eq. 1, or eq. 7 over "
-                "the Shepard sum",
-                codes={"summation": 0, "continuity": 1, "normalised": 2},
+        Control("density", "choice", "summation", "density from eq. 7 or eq. 1",
+                codes={"summation": 0, "continuity": 1},
                 from_deck=lambda d: d.section("hydro")["density"]),
         Control("continuity", "bool", doc="the density follows eq. 1 (integrated)",
                 derive=lambda c: c["density"] == "continuity"),
@@ -213,7 +198,7 @@ PACKAGE = Package(
                 "lowest pressures [Mbar]; set by sphinxpy.run.watchdog", width=WATCH_WIDTH),
     ),
     votes=("courant", "acceleration"),
-    check=_check,
+    check=_check_resolution,
     scratch_bytes=lambda ndim, controls: 8 * 25,   # packed pair-loop copies and half kicks
 )
 

@@ -148,13 +148,14 @@ def test_a_strip_with_free_y_faces_has_no_elastic_answer():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name,resolutions,bounds", [
-    ("noh_cylindrical_2d", (50, 100), (0.10, 0.09, 0.7)),
+    ("noh_cylindrical_2d", (50, 100), (0.05, 0.06, 0.7)),
     ("noh_cylindrical_rz", (100, 200), (0.03, 0.02, 0.5))])
 def test_noh_2d_and_rz_converge(name, resolutions, bounds):
-    """The cylindrical Noh decks in a 2D quarter and in RZ run by measure() at two
-    resolutions [1/cm]: at the finer one the plateau and shock radius within the bounds (10%
-    and 9% at 100 per cm in 2D; 3% and 2% at the RZ deck's 200), and L1(rho) falls at an
-    observed order above the bound (measured 0.86 in 2D)."""
+    """The cylindrical Noh decks in a 2D quarter and in RZ (the default quintic) run by
+    measure() at two resolutions [1/cm]: at the finer one the plateau and shock radius within
+    the bounds (5% and 6% at 100 per cm in 2D, measured -2.8% and +3.8%; 3% and 2% at the RZ
+    deck's 200, measured -1.8% and +1.3%), and L1(rho) falls at an observed order above the
+    bound (measured 0.92 in 2D)."""
     deck = read_deck(DECKS / f"{name}.deck")
     coarse, fine = (measure(variant_deck(deck, r)).errors for r in resolutions)
     order = np.log(coarse["L1(rho)"] / fine["L1(rho)"]) / np.log(resolutions[1] / resolutions[0])

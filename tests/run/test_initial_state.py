@@ -42,7 +42,7 @@ def interior(sim, ndim, kernel):
     return np.all((x > reach) & (x < 1.0 - reach), axis=1)
 
 
-@pytest.mark.parametrize("density", ["summation", "continuity", "normalised"])
+@pytest.mark.parametrize("density", ["summation", "continuity"])
 @pytest.mark.parametrize("ndim", [1, 2, 3])
 @pytest.mark.parametrize("kernel", list(kernels.KERNELS))
 def test_box_at_rest_starts_with_the_decks_state_and_stays_at_rest(kernel, ndim, density):
@@ -61,12 +61,11 @@ def test_box_at_rest_starts_with_the_decks_state_and_stays_at_rest(kernel, ndim,
     assert speed < 1e-12, f"{kernel} {ndim}D {density}: |v|/c = {speed:.2e} after 20 steps"
 
 
-@pytest.mark.parametrize("density", ["summation", "continuity", "normalised"])
+@pytest.mark.parametrize("density", ["summation", "continuity"])
 @pytest.mark.parametrize("ndim", [1, 2, 3])
 def test_free_body_starts_with_the_decks_state_inside(ndim, density):
     """With free surfaces (no walls), the particles whose kernel lies inside the body start with
-    the deck's density and pressure (1e-12); in the continuity and normalised modes every
-    particle does (the Shepard sum takes out the surface's missing neighbours)."""
+    the deck's density and pressure (1e-12); in the continuity mode every particle does."""
     for kernel in ("cubic", "quintic"):
         sim = Simulation(box_deck(ndim, kernel, density, walls=False))
         sim.start()
@@ -141,39 +140,3 @@ def test_compressed_state_has_the_smoothing_length_of_its_density(ndim, density)
     expected = eta * (1.3 / side ** ndim / st.rho) ** (1.0 / ndim)
     dh = np.abs(st.h / expected - 1.0).max()
     assert dh < 1e-13, f"{ndim}D {density}: h off eta (rho_0 dx^d/rho)^(1/d) by {dh:.2e} (tol 1e-13)"
-
-
-def test_normalised_density_is_thread_count_independent():
-    """A free 2D gas box of 2,500 particles (above the core's parallel threshold) with
-    normalised density, its surfaces expanding, advanced 20 steps with 1 and with 2 threads:
-    bitwise the same state."""
-    from sphinxpy import core
-    text = "\n".join(["geometry 2d", "time stop = 1", "hydro density = normalised",
-                      "resolution dx = 0.02", "material m  eos = ideal-gas  gamma = 1.4",
-                      "body box  material = m  lower = 0 0  upper = 1 1  density = 1.3  "
-                      "pressure = 1.0"])
-
-    def advanced(threads):
-        previous = core.threads()
-        core.set_threads(threads)
-        try:
-            sim = Simulation(parse_deck_text(text + "\n", filename="box.deck"))
-            sim.start()
-            sim.advance_to(20 * sim.state.dt)
-            return sim.state
-        finally:
-            core.set_threads(previous)
-    one, two = advanced(1), advanced(2)
-    for name, arr in one.arrays().items():
-        assert np.array_equal(arr, getattr(two, name)), f"field {name} differs between 1 and 2 threads"
-
-
-def test_normalised_density_refuses_mls():
-    """density = normalised with method mls is a one-line DeckError naming the keyword."""
-    from sphinxpy.errors import DeckError
-    text = "\n".join(["geometry 1d", "time stop = 1", "method mls",
-                      "hydro density = normalised", "resolution dx = 0.1",
-                      "material m  eos = ideal-gas  gamma = 1.4",
-                      "body box  material = m  lower = 0  upper = 1  density = 1  pressure = 1"])
-    with pytest.raises(DeckError, match="normalised"):
-        Simulation(parse_deck_text(text + "\n", filename="mls.deck"))
