@@ -128,7 +128,7 @@ def check_values(data, name: str, damaged) -> None:
 
     Parameters
     ----------
-    data : sphinxpy.io.restart.RestartData
+    data : sphinxpy.io.restart_format.RestartData
     name : str
         How messages name the file.
     damaged : callable

@@ -12,7 +12,7 @@ import pytest
 from helpers import SOD, simulate, sod_deck
 
 from sphinxpy import __version__
-from sphinxpy.io import restart
+from sphinxpy.io import restart_write
 from sphinxpy.deck import parse_deck_text
 from sphinxpy.io.restart import (FORMAT_NAME, FORMAT_VERSION, RestartError, latest_restart,
                               read_restart, restart_name, restore, write_restart)
@@ -188,7 +188,7 @@ def test_failed_write_leaves_no_temporary_and_keeps_old_file(tmp_path, started, 
         seen.append(f.filename)
         raise OSError("disk full (simulated)")
 
-    monkeypatch.setattr(restart, "_write_materials", broken)
+    monkeypatch.setattr(restart_write, "_write_materials", broken)
     with pytest.raises(RestartError, match="disk full"):
         write_restart(path, started)
     assert seen and ".tmp-" in seen[0], "the writer did not write to a temporary file"
@@ -201,7 +201,7 @@ def test_failed_write_of_any_kind_removes_temporary(tmp_path, started, monkeypat
     def broken(f, sim):
         raise RuntimeError("bug while writing")
 
-    monkeypatch.setattr(restart, "_write_rng", broken)
+    monkeypatch.setattr(restart_write, "_write_rng", broken)
     with pytest.raises(RuntimeError, match="bug while writing"):
         write_restart(tmp_path / "r.h5", started)
     assert list(tmp_path.iterdir()) == []
@@ -209,13 +209,13 @@ def test_failed_write_of_any_kind_removes_temporary(tmp_path, started, monkeypat
 
 def test_complete_flag_is_set_last(tmp_path, started, monkeypatch):
     flags = []
-    real = restart._write_rng
+    real = restart_write._write_rng
 
     def spy(f, sim):
         real(f, sim)
         flags.append(bool(f.attrs["complete"]))
 
-    monkeypatch.setattr(restart, "_write_rng", spy)
+    monkeypatch.setattr(restart_write, "_write_rng", spy)
     path = write_restart(tmp_path / "r.h5", started)
     assert flags == [False], "complete was set before the last group was written"
     with h5py.File(path) as f:
