@@ -23,7 +23,7 @@ import numpy as np
 
 from sphinxpy.analysis.known_answers import known_answer
 from sphinxpy.deck import parse_deck_text
-from sphinxpy.deck.validate import Deck, Statement
+from sphinxpy.deck.validated import Deck, Statement
 from sphinxpy.errors import SetupError
 from sphinxpy.kernels import constants
 
