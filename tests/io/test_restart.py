@@ -13,6 +13,7 @@ from helpers import SOD, simulate, sod_deck
 
 from sphinxpy import __version__
 from sphinxpy.io import restart_write
+from sphinxpy.io.restart_format import checkpoints
 from sphinxpy.deck import parse_deck_text
 from sphinxpy.io.restart import (FORMAT_NAME, FORMAT_VERSION, RestartError, latest_restart,
                               read_restart, restart_name, restore, write_restart)
@@ -390,6 +391,18 @@ def test_restart_name_and_latest(tmp_path, started):
     restart_name(tmp_path, 999).write_text("junk")
     (tmp_path / f".restart_00001000.h5.tmp-{os.getpid()}").write_text("junk")
     assert latest_restart(tmp_path) == restart_name(tmp_path, 30)
+
+
+def test_checkpoints_lists_the_checkpoint_files_highest_step_first(tmp_path):
+    assert checkpoints(tmp_path / "missing") == []
+    for step in (7, 123456789, 30):
+        restart_name(tmp_path, step).write_text("")
+    (tmp_path / "restart_00000040.h5.prev").write_text("")        # not a checkpoint name
+    (tmp_path / "restart_0000050.h5").write_text("")               # fewer than 8 digits
+    restart_name(tmp_path, 60).mkdir()                             # a folder, not a file
+    found = checkpoints(tmp_path)
+    expected = [(step, restart_name(tmp_path, step)) for step in (123456789, 30, 7)]
+    assert found == expected, f"checkpoints listed {found}, expected {expected}"
 
 
 # ---------------------------------------------------------------- documentation
