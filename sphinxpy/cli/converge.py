@@ -20,11 +20,11 @@ def add_parser(sub) -> None:
     from sphinxpy.kernels import KERNELS
     from sphinxpy.physics.method import METHODS
     helptext = ("run a deck with a known answer (ideal-gas shock tube: exact Riemann solution; "
-                "1D plate impact: Hugoniot state; Noh implosion, planar, cylindrical or spherical in "
-                "1D, 2D, RZ or 3D: exact solution; 1D or 2D-strip elastic impact: wave speed "
-                "c_L; bar in tension: Swegle growth rate) at several "
-                "resolutions, methods and kernels; table and picture of the error against wall "
-                "time with the observed orders")
+                "1D plate impact: Hugoniot state; Noh implosion, planar, cylindrical or "
+                "spherical in 1D, 2D, RZ or 3D: exact solution; 1D or 2D-strip elastic impact: "
+                "wave speed c_L; bar in tension: Swegle growth rate) at several resolutions, "
+                "methods and kernels; table and picture of the error against wall time with "
+                "the observed orders")
     p = sub.add_parser("converge", help=helptext, description=helptext)
     p.add_argument("deck", help="input deck file")
     p.add_argument("--resolutions", type=float, nargs="+", required=True, metavar="N",

@@ -113,7 +113,8 @@ def test_lattice_at_rest_keeps_its_smoothing_length(kernel, ndim):
     dh = np.abs(st.h / (H_OVER_DX[kernel] / SIDE[ndim]) - 1.0).max()
     drho = np.abs(st.rho / 1.3 - 1.0).max()
     assert dh < 1e-13 and drho < 1e-13, \
-        f"{kernel} {ndim}D: h off h_over_dx dx by {dh:.2e}, density by {drho:.2e} (tol 1e-13)"
+        f"{kernel} {ndim}D: h off h_over_dx dx by {dh:.2e}, density by {drho:.2e} " \
+        "(tol 1e-13)"
 
 
 @pytest.mark.parametrize("density", ["summation", "continuity"])
@@ -139,4 +140,5 @@ def test_compressed_state_has_the_smoothing_length_of_its_density(ndim, density)
     assert squeeze > 0.01, f"{ndim}D {density}: density up by only {squeeze:.2e}"
     expected = eta * (1.3 / side ** ndim / st.rho) ** (1.0 / ndim)
     dh = np.abs(st.h / expected - 1.0).max()
-    assert dh < 1e-13, f"{ndim}D {density}: h off eta (rho_0 dx^d/rho)^(1/d) by {dh:.2e} (tol 1e-13)"
+    assert dh < 1e-13, \
+        f"{ndim}D {density}: h off eta (rho_0 dx^d/rho)^(1/d) by {dh:.2e} (tol 1e-13)"
