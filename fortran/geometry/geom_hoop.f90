@@ -62,7 +62,8 @@ module geom_hoop
  implicit none
  private
 
- public :: weighted_masses, areal_mass, hoop_terms, hoop_timestep, weigh_pair, pair_hoop_force
+ public :: weighted_masses, areal_mass, hoop_terms, hoop_timestep, weigh_pair, pair_hoop_force, &
+           hoop_divergence
 
 contains
 
@@ -237,6 +238,23 @@ contains
   enddo
   !$omp end parallel do
  end subroutine hoop_terms
+
+ !> The hoop part nu v_r / r (hoop_rate) of the divergence [1/us] of n particles at x [cm]
+ !! moving at v [cm/us] added to divv [1/us]: the plane divergence of the pair sums becomes the
+ !! divergence of the flow, which Balsara's switch needs before the hoop terms are added.
+ subroutine hoop_divergence(geometry, ndim, eta, n, x, v, h, divv)
+  integer, intent(in) :: geometry, ndim, n
+  real(dp), intent(in) :: eta, x(3,n), v(3,n), h(n)   !< h / dx, positions, velocities, h
+  real(dp), intent(inout) :: divv(n)
+  integer :: i, nu
+  nu = merge(2, 1, geometry == geometry_spherical)
+  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp shared(geometry, ndim, eta, nu, n, x, v, h, divv)
+  do i = 1, n
+   divv(i) = divv(i) + nu*hoop_rate(geometry, ndim, eta, x(:,i), v(:,i), h(i))
+  enddo
+  !$omp end parallel do
+ end subroutine hoop_divergence
 
  !> The hoop vote [us]: the smallest 1 / |nu v_r / r| (hoop_rate) of n particles.
  real(dp) function hoop_timestep(geometry, ndim, eta, n, x, v, h) result(dt)

@@ -37,7 +37,7 @@ module step_derivs
  use strength, only: stress_rates, longitudinal_speed
  use ext_gravity, only: add_gravity
  use contact, only: contact_forces
- use geom_hoop, only: weighted_masses, hoop_terms
+ use geom_hoop, only: weighted_masses, hoop_terms, hoop_divergence
  use damage_pairs, only: pair_rule, pair_rule_setup
  use damage_step, only: damage_state, damage_shear
  use damage_bonds, only: break_bonds
@@ -66,7 +66,7 @@ contains
   real(dp), allocatable, target :: seff(:,:), heff(:)
   real(dp), pointer, contiguous :: sforce(:,:), hpair(:)
   logical :: fused, any_mls, all_mls, summation, art, guard_late
-  real(dp), allocatable :: rowsum(:)
+  real(dp), allocatable :: rowsum(:), divb(:)
   integer :: ns, nb, nr, nm, mb
 
   ns = size(ps%s, 2)
@@ -128,11 +128,14 @@ contains
   ! 4 pass 2, by method
   art = nr == ps%n
   visc = viscosity_params(ctl%alpha, ctl%beta, ctl%eta2, ctl%balsara)
+  divb = ps%divv                ! Balsara's switch sees the divergence of the flow (geom_hoop)
+  if (ctl%balsara .and. ctl%geometry /= geometry_cartesian) &
+   call hoop_divergence(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ps%x, ps%v, ps%h, divb)
   call build_force_cache(kc, ps%n, ctl%ndim, ns, nr, &
                          merge(ps%n, 0, ctl%geometry /= geometry_cartesian), ctl%balsara, &
                          any_mls .or. ctl%method == method_stress_difference .or. ctl%has_damage &
                          .or. ctl%has_contact, &
-                         ps%x, ps%v, hpair, mw, wt, ps%rho, ps%p, ps%cs, ps%divv, ps%curlv, &
+                         ps%x, ps%v, hpair, mw, wt, ps%rho, ps%p, ps%cs, divb, ps%curlv, &
                          sforce, rart, gl, cache)
   if (rule%bonds) call break_bonds(ps%n, ctl%bond_criterion, ctl%has_strength, cache, nl%start, &
                                    nl%list, rule)
@@ -173,16 +176,16 @@ contains
                    ps%drhodt, ps%divv, ps%curlv, ps%nneigh, gradv, rule)
   endif
   if (any_mls .and. ctl%has_mls) ps%mls_order = order_used
-  ! 5 after the pair pass
+  ! 5 after the pair pass (h follows the divergence of the flow: geom_hoop)
+  if (ctl%geometry /= geometry_cartesian) &
+   call hoop_terms(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ns, &
+                   .not. (any_mls .or. ctl%method == method_stress_difference), ps%x, ps%v, &
+                   ps%h, ps%rho, sforce, ps%divv, ps%drhodt, ps%a, ps%dedt, gradv)
   if (ctl%h_mode == h_mode_rate) then
    ps%dhdt = (ps%h/ctl%ndim)*ps%divv
   else
    ps%dhdt = 0.0_dp
   endif
-  if (ctl%geometry /= geometry_cartesian) &
-   call hoop_terms(ctl%geometry, ctl%ndim, ctl%h_factor, ps%n, ns, &
-                   .not. (any_mls .or. ctl%method == method_stress_difference), ps%x, ps%v, &
-                   ps%h, ps%rho, sforce, ps%divv, ps%drhodt, ps%a, ps%dedt, gradv)
   if (ctl%has_strength) call stress_rates(ps%n, mt%nmat, size(mt%strength_par, 1), ps%mat, &
                                           mt%strength_id, mt%strength_par, ps%rho, ps%p, &
                                           ps%e, ps%s, gradv, ps%dsdt)
