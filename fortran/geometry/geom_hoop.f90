@@ -56,6 +56,11 @@
 !! In the hoop stresses 1/r is 1/max(r, dr/2), exact on the lattice (whose first row lies at
 !! dr/2).  The hoop vote keeps every particle's weight from changing by more than cfl of itself
 !! in one step, dt <= 1 / |nu v_r / r|.
+!! Balsara's switch and the rate of h (smoothing = rate) take the divergence of the flow, the
+!! plane one plus nu v_r / r (hoop_divergence): next to the axis a mushrooming solid stretches
+!! radially at a nearly constant density, where the plane divergence is -nu v_r / r; on it h
+!! shrank with the areal density and the first rows lost their radial neighbours (the RZ
+!! Taylor bar broke up at the axis), and the switch kept the viscosity on.
 module geom_hoop
  use sph_kinds, only: dp, pi, min_parallel
  use sph_codes, only: geometry_cartesian, geometry_cylindrical, geometry_spherical
