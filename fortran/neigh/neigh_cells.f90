@@ -448,8 +448,8 @@ contains
   type(cell_grid), intent(in) :: grid
   integer, intent(out) :: nfound
   integer, intent(inout) :: found(:)
-  integer :: lo(3), hi(3), jx, jy, jz, c, k, d
-  real(dp) :: xi(3), hi_, dx(3), r2, reach, search2, gz, gy, gx
+  integer :: lo(3), hi(3), ja, jb, jy, jz, c, k, d
+  real(dp) :: xi(3), hi_, dx(3), r2, reach, search2, gz, gy
   integer :: cap
 
   xi = x(:,i)
@@ -468,20 +468,30 @@ contains
    do jy = lo(2), hi(2)
     gy = gz + gap2(grid, 2, jy, xi)
     if (gy >= search2) cycle
-    do jx = lo(1), hi(1)
-     gx = gy + gap2(grid, 1, jx, xi)
-     if (gx >= search2) cycle        ! the cell lies wholly outside the reach of i
-     c = 1 + jx + grid%nc(1)*(jy + grid%nc(2)*jz)
-     ! Branch-free: every candidate is written to the next free slot, which
-     ! only advances on a match (matches are too random to predict).
-     do k = grid%start(c), grid%start(c+1) - 1
-      dx = xi - grid%xh(1:3,k)
-      r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
-      reach = f*(hi_ + grid%xh(4,k))
-      found(min(nfound + 1, cap)) = grid%members(k)
-      nfound = nfound + merge(1, 0, r2 < reach*reach .and. grid%xh(4,k) <= hi_ &
-                                    .and. grid%members(k) /= i)
-     enddo
+    ! The cells of the row within the reach of i are one run jx = ja .. jb (the reach is
+    ! convex), and their members one contiguous run of the cell order: one loop, no per-cell
+    ! overhead (a cell holds only a few particles).
+    ja = lo(1)
+    do while (ja <= hi(1))
+     if (gy + gap2(grid, 1, ja, xi) < search2) exit
+     ja = ja + 1
+    enddo
+    jb = hi(1)
+    do while (jb >= ja)
+     if (gy + gap2(grid, 1, jb, xi) < search2) exit
+     jb = jb - 1
+    enddo
+    if (jb < ja) cycle                ! the row lies wholly outside the reach of i
+    c = 1 + grid%nc(1)*(jy + grid%nc(2)*jz)
+    ! Branch-free: every candidate is written to the next free slot, which
+    ! only advances on a match (matches are too random to predict).
+    do k = grid%start(c + ja), grid%start(c + jb + 1) - 1
+     dx = xi - grid%xh(1:3,k)
+     r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
+     reach = f*(hi_ + grid%xh(4,k))
+     found(min(nfound + 1, cap)) = grid%members(k)
+     nfound = nfound + merge(1, 0, r2 < reach*reach .and. grid%xh(4,k) <= hi_ &
+                                   .and. grid%members(k) /= i)
     enddo
    enddo
   enddo
