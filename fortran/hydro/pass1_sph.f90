@@ -34,7 +34,9 @@
 !! W_ij and grad_i W_ij are the run's kernel of a pair (pair_kernel), at h_ij = (h_i + h_j)/2.
 module sph_kinematics
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, shape_values, self_w
+ use kernel_cubic, only: h_power
+ use pair_blocks, only: block
  use sph_renormalise, only: correction_matrix, apply_correction
  use bnd_ghosts, only: ghost_list, ghost_columns, ghost_int_columns
  use damage_pairs, only: pair_rule, pair_cut
@@ -44,6 +46,20 @@ module sph_kinematics
  ! Rows of the pass's neighbour data: position, velocity, h, mass (summation) or volume
  ! (continuity), and 1/rho on entry (when the gradient needs other volumes than the sum).
  integer, parameter :: k_x = 1, k_v = 4, k_h = 7, k_mv = 8, k_rinv = 9
+
+ !> The pairs (i, j_k), k = 1 .. m, of a block of i's neighbour list inside the support and
+ !! kept by the pair rule (r = 0 included), with W_ij and grad_i W_ij, as pass 2's blocks
+ !! (pair_blocks) hold theirs: formed in branch-free loops by the operations of pair_kernel's
+ !! pair_w_gradient, so the same bits as one pair at a time.
+ type :: kinematics_block
+  integer :: m = 0                      !< pairs packed
+  integer :: j(block)                   !< neighbour j
+  real(dp) :: dx(block,3)               !< x_ij [cm]
+  real(dp) :: r2(block)                 !< r_ij^2 [cm^2]
+  real(dp) :: hij(block)                !< h_ij [cm]
+  real(dp) :: w(block)                  !< W_ij [cm^-d]
+  real(dp) :: gw(block,3)               !< grad_i W_ij [cm^-(d+1)]
+ end type kinematics_block
 
 contains
 
@@ -65,13 +81,14 @@ contains
   real(dp), intent(out) :: bmat(3,3,nb)     !< correction matrices B_i [1] (nb = n)
   type(pair_rule), intent(in) :: rule       !< pairs cut by damage or broken bonds
   integer, intent(in), optional :: mat(n)   !< materials: summation across contacts (above)
-  real(dp) :: dx(3), dv(3), gw(3), gs(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
-              mj, ms, r2, hij, w, wsum, rhoi
+  real(dp) :: dv(3), gw(3), gs(3), gv(3,3), gl(3,3), gm(3,3), gc(3,3), bi(3,3), gvol(3), &
+              mj, ms, wsum, rhoi
   real(dp), allocatable :: hot(:,:)
   integer, allocatable :: matg(:)
+  type(kinematics_block) :: pb
   logical :: with_grad, own_volumes, renorm, by_material
-  integer(i8) :: k
-  integer :: i, j, a, nn
+  integer(i8) :: kb
+  integer :: i, j, k, a, nn
 
   with_grad = ng == n
   renorm = nb == n .and. n > 0
@@ -100,51 +117,46 @@ contains
    allocate(matg(1))
   endif
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp private(j,k,a,nn,mj,ms,gs,dx,dv,gw,gv,gl,gm,gc,bi,gvol,r2,hij,w,wsum,rhoi) &
-  !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, kc, m, n, ndim, nneigh, nstart) &
-  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, x, rule, by_material, matg)
+  !$omp private(j,k,kb,a,nn,mj,ms,gs,dv,gw,gv,gl,gm,gc,bi,gvol,wsum,rhoi,pb) &
+  !$omp shared(bmat, curlv, divv, drhodt, gradv, h, hot, kc, m, n, ndim, nneigh, nlist, nstart) &
+  !$omp shared(own_volumes, renorm, rho, summation, v, with_grad, rule, by_material, matg)
   do i = 1, n
    wsum = m(i)*self_w(kc, h(i))
    gv = 0.0_dp
    gl = 0.0_dp
    gm = 0.0_dp
    nn = 0
-   do k = nstart(i), nstart(i+1) - 1
-    j = nlist(k)
-    dx = x(:,i) - hot(k_x:k_x+2,j)
-    r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
-    hij = pair_h(h(i), hot(k_h,j))
-    if (.not. pair_inside(kc, r2, hij)) cycle
-    if (rule%active) then
-     if (pair_cut(rule, i, j, huge(1.0_dp))) cycle
-    endif
-    nn = nn + 1
-    call pair_w_gradient(kc, dx, r2, hij, w, gw)
-    mj = hot(k_mv,j)
-    ms = mj                                        ! the mass (or volume) of the sums
-    if (by_material) then
-     if (matg(j) /= matg(i)) ms = m(i)             ! another material: its number density
-    endif
-    wsum = wsum + ms*w
-    if (r2 <= 0.0_dp) cycle
-    gs = gw*ms
-    gw = gw*mj
-    dv = v(:,i) - hot(k_v:k_v+2,j)
-    do a = 1, 3
-     gv(:,a) = gv(:,a) + dv*gs(a)
+   do kb = nstart(i), nstart(i+1) - 1, block
+    call pack_kinematics(kc, rule, i, kb, min(kb + block - 1, nstart(i+1) - 1), nlist, hot, pb)
+    nn = nn + pb%m
+    do k = 1, pb%m
+     j = pb%j(k)
+     mj = hot(k_mv,j)
+     ms = mj                                        ! the mass (or volume) of the sums
+     if (by_material) then
+      if (matg(j) /= matg(i)) ms = m(i)             ! another material: its number density
+     endif
+     wsum = wsum + ms*pb%w(k)
+     if (pb%r2(k) <= 0.0_dp) cycle
+     gs = pb%gw(k,:)*ms
+     gw = pb%gw(k,:)*mj
+     dv = v(:,i) - hot(k_v:k_v+2,j)
+     do a = 1, 3
+      gv(:,a) = gv(:,a) + dv*gs(a)
+     enddo
+     if (own_volumes) then
+      do a = 1, 3
+       gl(:,a) = gl(:,a) + dv*(gw(a)*hot(k_rinv,j))
+      enddo
+     endif
+     if (renorm) then
+      gvol = gw
+      if (own_volumes) gvol = gw*hot(k_rinv,j)      ! V_j grad_i W_ij
+      do a = 1, 3
+       gm(:,a) = gm(:,a) - gvol*pb%dx(k,a)
+      enddo
+     endif
     enddo
-    if (own_volumes) then
-     do a = 1, 3
-      gl(:,a) = gl(:,a) + dv*(gw(a)*hot(k_rinv,j))
-     enddo
-    endif
-    if (renorm) then
-     gvol = gw
-     if (own_volumes) gvol = gw*hot(k_rinv,j)      ! V_j grad_i W_ij
-     do a = 1, 3
-      gm(:,a) = gm(:,a) - gvol*dx(a)
-     enddo
-    endif
    enddo
    nneigh(i) = nn
    if (summation) then
@@ -174,6 +186,67 @@ contains
   enddo
   !$omp end parallel do
  end subroutine kinematics
+
+ !> The pairs of particle i's list entries kb .. ke (at most `block`) inside the support and
+ !! not cut by the rule, packed into pb with W_ij and grad_i W_ij (pair_kernel's
+ !! pair_w_gradient, its operations in the same order: the same bits; 1/r = 0 at r = 0).
+ subroutine pack_kinematics(kc, rule, i, kb, ke, nlist, hot, pb)
+  type(pair_kernel_t), intent(in) :: kc
+  type(pair_rule), intent(in) :: rule
+  integer, intent(in) :: i
+  integer(i8), intent(in) :: kb, ke
+  integer, intent(in) :: nlist(*)
+  real(dp), intent(in) :: hot(:,:)         !< the pass's neighbour rows (k_x, k_h, ...)
+  type(kinematics_block), intent(inout) :: pb
+  real(dp) :: xi(3), hi, hinv(block), rinv(block), hd(block), q(block), f(block), df(block)
+  logical :: inside(block)
+  integer :: k, m, nb, j, c
+
+  xi = hot(k_x:k_x+2,i)
+  hi = hot(k_h,i)
+  nb = int(ke - kb) + 1
+  do k = 1, nb
+   j = nlist(kb + k - 1)
+   pb%j(k) = j
+   pb%dx(k,1) = xi(1) - hot(k_x,j)
+   pb%dx(k,2) = xi(2) - hot(k_x+1,j)
+   pb%dx(k,3) = xi(3) - hot(k_x+2,j)
+   pb%r2(k) = pb%dx(k,1)*pb%dx(k,1) + pb%dx(k,2)*pb%dx(k,2) + pb%dx(k,3)*pb%dx(k,3)
+   pb%hij(k) = pair_h(hi, hot(k_h,j))
+   inside(k) = pair_inside(kc, pb%r2(k), pb%hij(k))
+  enddo
+  if (rule%active) then
+   do k = 1, nb
+    if (inside(k)) inside(k) = .not. pair_cut(rule, i, pb%j(k), huge(1.0_dp))
+   enddo
+  endif
+  m = 0                                     ! packed in place, in list order
+  do k = 1, nb
+   pb%j(m+1) = pb%j(k)
+   pb%dx(m+1,:) = pb%dx(k,:)
+   pb%r2(m+1) = pb%r2(k)
+   pb%hij(m+1) = pb%hij(k)
+   m = m + merge(1, 0, inside(k))
+  enddo
+  pb%m = m
+  if (m == 0) return
+  do k = 1, m
+   hinv(k) = 1.0_dp/pb%hij(k)
+   rinv(k) = merge(1.0_dp/sqrt(pb%r2(k)), 0.0_dp, pb%r2(k) > 0.0_dp)
+   hd(k) = kc%sigma*h_power(hinv(k), kc%ndim)
+   q(k) = pb%r2(k)*rinv(k)*hinv(k)
+  enddo
+  call shape_values(kc, m, q, .false., f)
+  call shape_values(kc, m, q, .true., df)
+  do k = 1, m
+   pb%w(k) = hd(k)*f(k)
+  enddo
+  do c = 1, 3
+   do k = 1, m
+    pb%gw(k,c) = pb%dx(k,c)*(hd(k)*hinv(k)*df(k)*rinv(k))
+   enddo
+  enddo
+ end subroutine pack_kinematics
 
  !> div v, drho/dt = -rho div v (eq. 1) and |curl v| from the pair sum
  !! gv(a,b) = sum_j w_j (v_i - v_j)^a dW_ij/dx_i^b, whose volumes are w_j scale.
