@@ -20,7 +20,8 @@ Printed, with the machine, the build and the thread count first:
 6. Memory per particle of a 3D solid with its neighbour list: the peak resident memory of a
    subprocess while it steps the solid block (its peak reset after the set-up), less its
    resident memory before the set-up, per particle: state, neighbour list and all the
-   core's scratch; and the state arrays alone.
+   core's scratch; and the state arrays, the neighbour list and the rest (scratch) apart,
+   stepping on the kept list and in a step that rebuilds it.
 7. The paper's oblique impact (~113,000 particles; bench/problems.py): steps timed on all
    threads and the time to 20 us projected from the mean step, or (--full) run to 20 us.
 
@@ -245,13 +246,35 @@ def section_scaling(quick: bool):
 
 
 # ------------------------------------------------------------------ 6. memory
+def list_bytes(sim) -> float:
+    """Bytes of the neighbour list of a state of uniform h [B]: 4 per entry (every j closer
+    than (R/2)(1 + skin)(h_i + h_j) to i, neigh_cells.f90, counted by a k-d tree over the
+    reference positions x0) plus 12 of offsets and counts per particle."""
+    from scipy.spatial import cKDTree
+    from sphinxpy.kernels import constants
+    st, ctl = sim.state, sim.controls
+    if np.ptp(st.h0) > 0:
+        raise ValueError("list_bytes counts the list of a uniform h only")
+    reach = constants(ctl.kernel, 3).support / 2 * (1.0 + ctl.skin) * 2.0 * st.h0[0]
+    tree = cKDTree(st.x0)
+    entries = tree.count_neighbors(tree, np.nextafter(reach, 0.0)) - st.n
+    return 4.0 * entries + 12.0 * st.n
+
+
 def section_memory(quick: bool):
     print("\n## 6. Memory per particle, 3D solid (Grueneisen + EPP + artificial stress)")
     side = 30 if quick else 50
-    n, peak, state, nn, _ = P.peak_memory(f'sim = P.start(P.solid_block({side}), "block.deck")')
-    print(f"n = {n}, {nn:.1f} neighbours: peak resident memory {peak / n:.0f} B per particle "
-          f"while stepping (state, neighbour list, the core's scratch); state arrays "
-          f"{state / n:.0f} B")
+    block = f'sim = P.start(P.solid_block({side}), "block.deck")'
+    sim = P.start(P.solid_block(side), "block.deck")
+    lst = list_bytes(sim) / sim.state.n
+    del sim
+    print("| two steps | n | neighbours | peak B per particle | state | list | scratch (the rest) |"
+          "\n| --- | --- | --- | --- | --- | --- | --- |")
+    for what, setup in (("on the kept list", block),
+                        ("with a list rebuild", block + "\nsim.state.h0[0] = -1.0")):
+        n, peak, state, nn, _ = P.peak_memory(setup)
+        print(f"| {what} | {n} | {nn:.1f} | {peak / n:.0f} | {state / n:.0f} | {lst:.0f} "
+              f"| {(peak - state) / n - lst:.0f} |")
 
 
 # ------------------------------------------------------------------ 7. oblique impact
