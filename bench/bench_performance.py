@@ -16,7 +16,8 @@ Printed, with the machine, the build and the thread count first:
 3. Linear MLS / SPH cost per step (the solid block without artificial stress).
 4. 2 threads / 1 thread on every benchmark: wall-clock rates, rounds of 1 and 2 threads
    alternated, the best of each (the machine is shared; CPU time cannot show a speed-up).
-5. Cost per particle-step at ~1M particles against ~100k (the WCSPH cube, one thread).
+5. Cost per particle-step at ~1M particles against ~100k (the WCSPH cube at rest, and the
+   3D gas box, which rebuilds its list most steps; one thread).
 6. Memory per particle of a 3D solid with its neighbour list: the peak resident memory of a
    subprocess while it steps the solid block (its peak reset after the set-up), less its
    resident memory before the set-up, per particle: state, neighbour list and all the
@@ -205,15 +206,16 @@ def section_mls(quick: bool):
 
 
 # ------------------------------------------------------------------ 4. threads
-def section_threads(quick: bool, names=("cube", "rings", "impact", "impact3d", "solid block",
-                                        "oblique impact")):
+def section_threads(quick: bool, names=("cube", "gas box", "rings", "impact", "impact3d",
+                                        "solid block", "oblique impact")):
     top = core.threads()
-    print(f"\n## 4. {top} threads / 1 thread (wall-clock rates, best of 3 alternating rounds)")
+    print(f"\n## 4. {top} threads / 1 thread (wall-clock rates, best of 3 alternating rounds; "
+          f"the load average of the machine, which is shared, after each problem)")
     if top < 2:
         print("one thread only: nothing to compare")
         return
-    print(f"| problem | n | 1 thread particle-steps/s | {top} threads | speed-up |"
-          "\n| --- | --- | --- | --- | --- |")
+    print(f"| problem | n | 1 thread particle-steps/s | {top} threads | speed-up | load |"
+          "\n| --- | --- | --- | --- | --- | --- |")
     for name in names:
         sim = make(name, quick)
         steps = 3 if name in ("oblique impact", "cube", "solid block") else 10
@@ -224,25 +226,29 @@ def section_threads(quick: bool, names=("cube", "rings", "impact", "impact3d", "
                 best[t] = min(best[t], r["wall"] / r["steps"])
         n = sim.state.n
         print(f"| {name} | {n} | {n / best[1]:.3g} | {n / best[top]:.3g} "
-              f"| {best[1] / best[top]:.2f} |")
+              f"| {best[1] / best[top]:.2f} | {os.getloadavg()[0]:.1f} |")
         sys.stdout.flush()
     core.set_threads(top)
 
 
 # ------------------------------------------------------------------ 5. scaling
 def section_scaling(quick: bool):
-    print("\n## 5. Cost per particle-step against n (WCSPH cube, one core, CPU time)")
+    print("\n## 5. Cost per particle-step against n (one core, CPU time): the WCSPH cube at rest "
+          "(no list rebuild) and the 3D gas box (a rebuild most steps)")
     sides = (22, 46) if quick else (46, 100)
-    rows = []
-    for side in sides:
-        sim = cube_sim(side)
-        r = P.time_steps(sim, 5, 1)
-        us = 1e6 * r["cpu"] / (r["n"] * r["steps"])
-        rows.append(us)
-        print(f"n = {r['n']:>8}: {us:.3f} us per particle-step "
-              f"({1e9 * r['cpu'] / r['pairs']:.1f} ns per pair, builds {r['builds']})")
-        del sim
-    print(f"cost at {sides[1]}^3 / cost at {sides[0]}^3: {rows[1] / rows[0]:.2f}")
+    for name, make_sim in (("cube", cube_sim), ("gas box", gas_box_sim)):
+        rows = []
+        for side in sides:
+            sim = make_sim(side)
+            r = P.time_steps(sim, 5, 1)
+            us = 1e6 * r["cpu"] / (r["n"] * r["steps"])
+            rows.append(us)
+            print(f"{name}, n = {r['n']:>8}: {us:.3f} us per particle-step "
+                  f"({1e9 * r['cpu'] / r['pairs']:.1f} ns per pair, {r['steps']} steps, "
+                  f"builds {r['builds']}; load {os.getloadavg()[0]:.1f})")
+            sys.stdout.flush()
+            del sim
+        print(f"{name}: cost at {sides[1]}^3 / cost at {sides[0]}^3: {rows[1] / rows[0]:.2f}")
 
 
 # ------------------------------------------------------------------ 6. memory
