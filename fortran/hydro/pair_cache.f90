@@ -48,7 +48,10 @@ contains
   logical, intent(in) :: with_p          !< keep the row c_p (the passes that read P itself)
   real(dp), intent(in) :: x(3,n), v(3,n), h(n), m(n), w(nw), rho(n), p(n), cs(n), divv(n), &
                           curlv(n)
-  real(dp), intent(in) :: s(6,ns), rart(6,nr)
+  real(dp), intent(in) :: s(6,ns)
+  !> artificial stress R_i [cm^5/(g us^2)] (6, nr); without ghosts the cache takes it over
+  !! (rart is then unallocated on return), which saves a copy of 48 B per particle
+  real(dp), allocatable, intent(inout) :: rart(:,:)
   type(ghost_list), intent(in) :: gl      !< ghosts: columns n+1 .. n+gl%n
   type(force_cache), intent(out) :: cache
   integer :: i, nt
@@ -57,15 +60,23 @@ contains
   cache%kern = kc
   allocate(cache%hot(merge(n_force_rows, c_p - 1, with_p),nt))   ! c_p is the last row
   if (ns == n) allocate(cache%s(6,nt), cache%srho2(6,nt))
-  if (nr == n) allocate(cache%rart(6,nt), cache%spacing(nt))
-  if (nr == n) cache%spacing(1:n) = (m/rho)**(1.0_dp/ndim)
+  if (nr == n) then
+   if (gl%n == 0) then
+    call move_alloc(rart, cache%rart)
+   else
+    allocate(cache%rart(6,nt))
+    cache%rart(:,1:n) = rart
+   endif
+   allocate(cache%spacing(nt))
+   cache%spacing(1:n) = (m/rho)**(1.0_dp/ndim)
+  endif
   if (nw == n) then
    allocate(cache%w(nt))
    cache%w(1:n) = w
    if (gl%n > 0) cache%w(n+1:nt) = w(gl%src)
   endif
   !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
-  !$omp shared(n, ns, nr, balsara, with_p, x, v, h, m, rho, p, cs, divv, curlv, s, rart, cache)
+  !$omp shared(n, ns, balsara, with_p, x, v, h, m, rho, p, cs, divv, curlv, s, cache)
   do i = 1, n
    cache%hot(c_x:c_x+2,i) = x(:,i)
    cache%hot(c_v:c_v+2,i) = v(:,i)
@@ -81,7 +92,6 @@ contains
     cache%s(:,i) = s(:,i)
     cache%srho2(:,i) = s(:,i)/(rho(i)*rho(i))
    endif
-   if (nr == n) cache%rart(:,i) = rart(:,i)
   enddo
   !$omp end parallel do
   if (gl%n == 0) return
