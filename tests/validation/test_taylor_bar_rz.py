@@ -85,7 +85,7 @@ def test_rz_bar_is_the_3d_bar():
     """RZ and the 3D quarter at the same dx, h / dx, kernel and viscosity, both to 80 us: both
     at rest, the RZ final length within RZ_TOL of the 3D one (measured: 1.6912 cm against
     1.6534 cm, +2.29 %); the foot diameters reported against each other and the experiment
-    (1.197 cm against 1.339 cm, -10.6 %)."""
+    (1.196 cm against 1.339 cm, -10.6 %)."""
     h_over_dx = deck(DECK_RZ).section("resolution")["h_over_dx"]
     (l_rz, d_rz), ke_rz, drift_rz, st = final_shape(DECK_RZ)
     (l_3d, d_3d), ke_3d, drift_3d, _ = final_shape(DECK_3D, h_over_dx)
