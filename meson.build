@@ -42,6 +42,32 @@ if fc.get_id() == 'gcc'
   # both sides of a masked select (the kernel's branches, the viscosity of receding pairs).
   # No value changes: rounding, NaN and infinity are as before (regression checksums).
   add_project_arguments('-fno-trapping-math', language: 'fortran')
+  # No fused multiply-add: x*y + z rounds twice, as on SSE2, so that the results are the same
+  # bits on every instruction set (regression checksums; FMA is baseline on AArch64).
+  add_project_arguments('-ffp-contract=off', language: 'fortran')
+  # Instruction set (option isa, docs/benchmarks.md): x86-64-v3 gives the vectorised pair
+  # loops AVX2's 4-wide sqrt, div and gathers.  -mno-fma because GCC 12's vectoriser forms
+  # fused multiply-add/subtract pairs (vfmsubadd) even with -ffp-contract=off, which changed
+  # the 2D artificial-stress checksums.  No reduction is vectorised (no -ffast-math, no omp
+  # simd reductions), so the vector width changes no sum.  The flags are repeated at the link
+  # because the link-time optimiser generates the code.
+  isa = get_option('isa')
+  if isa == 'auto'
+    isa = 'baseline'
+    if host_machine.cpu_family() == 'x86_64' and not meson.is_cross_build()
+      cc = meson.get_compiler('c')
+      runs_v3 = cc.run('int main(void) { __builtin_cpu_init(); return !__builtin_cpu_supports("x86-64-v3"); }',
+                       name: 'build machine runs x86-64-v3')
+      if runs_v3.compiled() and runs_v3.returncode() == 0
+        isa = 'x86-64-v3'
+      endif
+    endif
+  endif
+  if isa == 'x86-64-v3'
+    add_project_arguments('-march=x86-64-v3', '-mno-fma', language: 'fortran')
+    add_project_link_arguments('-march=x86-64-v3', '-mno-fma', language: 'fortran')
+  endif
+  message('Fortran core instruction set: ' + isa)
 endif
 
 subdir('fortran')
