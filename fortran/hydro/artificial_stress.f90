@@ -194,15 +194,15 @@ contains
  end subroutine art_pair_terms
 
  !> The artificial-stress terms of particle i's packed pairs pb (pair_blocks), in the
- !! pair-volume form with the density ratios rr_k = rho_i/rho_j (1 for eqs. 8, 10 and the
- !! stress-difference method): fij_k = m_j f_ij^n [g] (pair_factor), the acceleration
- !! increments da_k = fij_k (rr_k R_i + R_j/rr_k) . grad_i W_ij and the heating decrements
- !! de_k = v_ij . (fij_k rr_k R_i) . grad_i W_ij (art_pair_terms, one pair at a time).
- subroutine art_block_terms(cache, i, pb, rr, nexp, fij, da, de)
+ !! pair-volume form with the density ratios rr_k = rho_i/rho_j and ir_k = rho_j/rho_i (1 for
+ !! eqs. 8, 10 and the stress-difference method): fij_k = m_j f_ij^n [g] (pair_factor), the
+ !! acceleration increments da_k = fij_k (rr_k R_i + ir_k R_j) . grad_i W_ij and the heating
+ !! decrements de_k = v_ij . (fij_k rr_k R_i) . grad_i W_ij (art_pair_terms, one pair at a time).
+ subroutine art_block_terms(cache, i, pb, rr, ir, nexp, fij, da, de)
   type(force_cache), intent(in) :: cache
   integer, intent(in) :: i
   type(pair_block), intent(in) :: pb
-  real(dp), intent(in) :: rr(block)       !< rho_i/rho_j [1]
+  real(dp), intent(in) :: rr(block), ir(block)   !< rho_i/rho_j, rho_j/rho_i [1]
   integer, intent(in) :: nexp             !< exponent n of f_ij^n
   real(dp), intent(out) :: fij(block), da(block,3), de(block)
   real(dp) :: qa(block), fa(block), fq(block), ri(6), rij(6), rii(6), tg(3)
@@ -224,7 +224,7 @@ contains
   enddo
   do k = 1, m
    do e = 1, 6
-    rij(e) = fij(k)*(rr(k)*ri(e) + cache%rart(e,pb%j(k))/rr(k))
+    rij(e) = fij(k)*(rr(k)*ri(e) + cache%rart(e,pb%j(k))*ir(k))
     rii(e) = fij(k)*(rr(k)*ri(e))
    enddo
    da(k,1) = rij(1)*pb%gw(k,1) + rij(4)*pb%gw(k,2) + rij(6)*pb%gw(k,3)

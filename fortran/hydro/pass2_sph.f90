@@ -122,9 +122,10 @@ contains
   real(dp), intent(out) :: ai(3), dei, mumax, gv(3,3)
   integer, intent(out) :: nn
   type(pair_block) :: pb
-  ! per-pair terms: rho_i/rho_j, f_ij^n m_j, and each sum's increments (art: artificial
-  ! stress; p: pressure and viscosity; s: stress; tjr: the radial j-side force, curvilinear)
-  real(dp) :: rr(block), fij(block), da_art(block,3), de_art(block), da_p(block,3), &
+  ! per-pair terms: rho_i/rho_j, rho_j/rho_i, f_ij^n m_j, and each sum's increments (art:
+  ! artificial stress; p: pressure and viscosity; s: stress; tjr: the radial j-side force,
+  ! curvilinear)
+  real(dp) :: rr(block), ir(block), fij(block), da_art(block,3), de_art(block), da_p(block,3), &
               de_p(block), da_s(block,3), de_s(block), tjr(block)
   real(dp) :: rhoi, pri, sgi(6), rj(6), sgj(6), tg(3), tj(3), prij, d(3), vol, wi, a0(3), d0, &
               hoop, qv(4)
@@ -149,14 +150,20 @@ contains
    call pack_pairs(cache, visc, rule, opt%ndim, i, kb, min(kb + block - 1, k2), nlist, pb, nn)
    m = pb%m
    if (m == 0) cycle
+   ! both ratios divided out, so that j's terms (x ir) are i's (x rr) of the pair (j, i) bit
+   ! for bit, and no other term of the pair divides
    do k = 1, m
     rr(k) = rhoi/cache%hot(c_rho,pb%j(k))
+    ir(k) = cache%hot(c_rho,pb%j(k))/rhoi
    enddo
-   if (.not. opt%volumes) rr(1:m) = 1.0_dp
-   if (opt%art) call art_block_terms(cache, i, pb, rr, opt%nexp, fij, da_art, de_art)
+   if (.not. opt%volumes) then
+    rr(1:m) = 1.0_dp
+    ir(1:m) = 1.0_dp
+   endif
+   if (opt%art) call art_block_terms(cache, i, pb, rr, ir, opt%nexp, fij, da_art, de_art)
    ! pressure and viscosity (eqs. 8, 10)
    do k = 1, m
-    prij = rr(k)*pri + cache%hot(c_prho2,pb%j(k))/rr(k) + pb%pij(k)
+    prij = rr(k)*pri + cache%hot(c_prho2,pb%j(k))*ir(k) + pb%pij(k)
     da_p(k,1) = pb%mj(k)*prij*pb%gw(k,1)
     da_p(k,2) = pb%mj(k)*prij*pb%gw(k,2)
     da_p(k,3) = pb%mj(k)*prij*pb%gw(k,3)
@@ -167,7 +174,7 @@ contains
    if (opt%strength) then
     do k = 1, m
      do e = 1, 6
-      sgj(e) = rr(k)*sgi(e) + cache%srho2(e,pb%j(k))/rr(k)
+      sgj(e) = rr(k)*sgi(e) + cache%srho2(e,pb%j(k))*ir(k)
       rj(e) = rr(k)*sgi(e)
      enddo
      da_s(k,1) = pb%mj(k)*(sgj(1)*pb%gw(k,1) + sgj(4)*pb%gw(k,2) + sgj(6)*pb%gw(k,3))
@@ -183,13 +190,13 @@ contains
     do k = 1, m
      j = pb%j(k)
      d = pb%gw(k,:)
-     tj = -(pb%mj(k)*cache%hot(c_prho2,j)/rr(k))*d
+     tj = -(pb%mj(k)*(cache%hot(c_prho2,j)*ir(k)))*d
      if (opt%strength) then
-      sgj = cache%srho2(:,j)/rr(k)
+      sgj = cache%srho2(:,j)*ir(k)
       tj = tj + pb%mj(k)*voigt_dot(sgj, d)
      endif
      if (opt%art) then
-      rj = cache%rart(:,j)/rr(k)
+      rj = cache%rart(:,j)*ir(k)
       tj = tj + fij(k)*voigt_dot(rj, d)
      endif
      tjr(k) = tj(rad)

@@ -88,7 +88,7 @@ contains
                     pb, nn)
     m = pb%m
     if (m == 0) cycle
-    if (art) call art_block_terms(cache, i, pb, rr, nexp, fij, da_art, de_art)
+    if (art) call art_block_terms(cache, i, pb, rr, rr, nexp, fij, da_art, de_art)
     ! the stress difference through B_i grad_i W_ij, the kernel deficit, the viscosity
     do k = 1, m
      vj = cache%hot(c_vol,pb%j(k))
