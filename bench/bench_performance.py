@@ -16,11 +16,13 @@ Printed, with the machine, the build and the thread count first:
 3. Linear MLS / SPH cost per step (the solid block without artificial stress).
 4. 2 threads / 1 thread on every benchmark: wall-clock rates, rounds of 1 and 2 threads
    alternated, the best of each (the machine is shared; CPU time cannot show a speed-up).
-5. Cost per particle-step at ~1M particles against ~100k (the WCSPH cube, one thread).
+5. Cost per particle-step at ~1M particles against ~100k (the WCSPH cube at rest, and the
+   3D gas box, which rebuilds its list most steps; one thread).
 6. Memory per particle of a 3D solid with its neighbour list: the peak resident memory of a
    subprocess while it steps the solid block (its peak reset after the set-up), less its
    resident memory before the set-up, per particle: state, neighbour list and all the
-   core's scratch; and the state arrays alone.
+   core's scratch; and the state arrays, the neighbour list and the rest (scratch) apart,
+   stepping on the kept list and in a step that rebuilds it.
 7. The paper's oblique impact (~113,000 particles; bench/problems.py): steps timed on all
    threads and the time to 20 us projected from the mean step, or (--full) run to 20 us.
 
@@ -204,15 +206,16 @@ def section_mls(quick: bool):
 
 
 # ------------------------------------------------------------------ 4. threads
-def section_threads(quick: bool, names=("cube", "rings", "impact", "impact3d", "solid block",
-                                        "oblique impact")):
+def section_threads(quick: bool, names=("cube", "gas box", "rings", "impact", "impact3d",
+                                        "solid block", "oblique impact")):
     top = core.threads()
-    print(f"\n## 4. {top} threads / 1 thread (wall-clock rates, best of 3 alternating rounds)")
+    print(f"\n## 4. {top} threads / 1 thread (wall-clock rates, best of 3 alternating rounds; "
+          f"the load average of the machine, which is shared, after each problem)")
     if top < 2:
         print("one thread only: nothing to compare")
         return
-    print(f"| problem | n | 1 thread particle-steps/s | {top} threads | speed-up |"
-          "\n| --- | --- | --- | --- | --- |")
+    print(f"| problem | n | 1 thread particle-steps/s | {top} threads | speed-up | load |"
+          "\n| --- | --- | --- | --- | --- | --- |")
     for name in names:
         sim = make(name, quick)
         steps = 3 if name in ("oblique impact", "cube", "solid block") else 10
@@ -223,35 +226,61 @@ def section_threads(quick: bool, names=("cube", "rings", "impact", "impact3d", "
                 best[t] = min(best[t], r["wall"] / r["steps"])
         n = sim.state.n
         print(f"| {name} | {n} | {n / best[1]:.3g} | {n / best[top]:.3g} "
-              f"| {best[1] / best[top]:.2f} |")
+              f"| {best[1] / best[top]:.2f} | {os.getloadavg()[0]:.1f} |")
         sys.stdout.flush()
     core.set_threads(top)
 
 
 # ------------------------------------------------------------------ 5. scaling
 def section_scaling(quick: bool):
-    print("\n## 5. Cost per particle-step against n (WCSPH cube, one core, CPU time)")
+    print("\n## 5. Cost per particle-step against n (one core, CPU time): the WCSPH cube at rest "
+          "(no list rebuild) and the 3D gas box (a rebuild most steps)")
     sides = (22, 46) if quick else (46, 100)
-    rows = []
-    for side in sides:
-        sim = cube_sim(side)
-        r = P.time_steps(sim, 5, 1)
-        us = 1e6 * r["cpu"] / (r["n"] * r["steps"])
-        rows.append(us)
-        print(f"n = {r['n']:>8}: {us:.3f} us per particle-step "
-              f"({1e9 * r['cpu'] / r['pairs']:.1f} ns per pair, builds {r['builds']})")
-        del sim
-    print(f"cost at {sides[1]}^3 / cost at {sides[0]}^3: {rows[1] / rows[0]:.2f}")
+    for name, make_sim in (("cube", cube_sim), ("gas box", gas_box_sim)):
+        rows = []
+        for side in sides:
+            sim = make_sim(side)
+            r = P.time_steps(sim, 5, 1)
+            us = 1e6 * r["cpu"] / (r["n"] * r["steps"])
+            rows.append(us)
+            print(f"{name}, n = {r['n']:>8}: {us:.3f} us per particle-step "
+                  f"({1e9 * r['cpu'] / r['pairs']:.1f} ns per pair, {r['steps']} steps, "
+                  f"builds {r['builds']}; load {os.getloadavg()[0]:.1f})")
+            sys.stdout.flush()
+            del sim
+        print(f"{name}: cost at {sides[1]}^3 / cost at {sides[0]}^3: {rows[1] / rows[0]:.2f}")
 
 
 # ------------------------------------------------------------------ 6. memory
+def list_bytes(sim) -> float:
+    """Bytes of the neighbour list of a state of uniform h [B]: 4 per entry (every j closer
+    than (R/2)(1 + skin)(h_i + h_j) to i, neigh_cells.f90, counted by a k-d tree over the
+    reference positions x0) plus 12 of offsets and counts per particle."""
+    from scipy.spatial import cKDTree
+    from sphinxpy.kernels import constants
+    st, ctl = sim.state, sim.controls
+    if np.ptp(st.h0) > 0:
+        raise ValueError("list_bytes counts the list of a uniform h only")
+    reach = constants(ctl.kernel, 3).support / 2 * (1.0 + ctl.skin) * 2.0 * st.h0[0]
+    tree = cKDTree(st.x0)
+    entries = tree.count_neighbors(tree, np.nextafter(reach, 0.0)) - st.n
+    return 4.0 * entries + 12.0 * st.n
+
+
 def section_memory(quick: bool):
     print("\n## 6. Memory per particle, 3D solid (Grueneisen + EPP + artificial stress)")
     side = 30 if quick else 50
-    n, peak, state, nn, _ = P.peak_memory(f'sim = P.start(P.solid_block({side}), "block.deck")')
-    print(f"n = {n}, {nn:.1f} neighbours: peak resident memory {peak / n:.0f} B per particle "
-          f"while stepping (state, neighbour list, the core's scratch); state arrays "
-          f"{state / n:.0f} B")
+    block = f'sim = P.start(P.solid_block({side}), "block.deck")'
+    sim = P.start(P.solid_block(side), "block.deck")
+    lst = list_bytes(sim) / sim.state.n
+    del sim
+    print("| two steps | n | neighbours | peak B per particle | state | list | scratch (the rest) |"
+          "\n| --- | --- | --- | --- | --- | --- | --- |")
+    for what, setup in (("on the kept list", block),
+                        ("with a list rebuild", block + "\nsim.state.h0[0] = -1.0")):
+        n, peak, state, nn, _ = P.peak_memory(setup)
+        print(f"| {what} | {n} | {nn:.1f} | {peak / n:.0f} | {state / n:.0f} | {lst:.0f} "
+              f"| {(peak - state) / n - lst:.0f} |")
 
 
 # ------------------------------------------------------------------ 7. oblique impact
