@@ -8,9 +8,14 @@ output files, and measures on the final state of each run (:class:`Realisation`)
 * fragments (friends of friends, :func:`sphinxpy.analysis.fragments.find_fragments`, broken
   bonds cut): their number, the masses, the largest one's mass fraction, the dust;
 * the damage extent: the mass fractions with D > 0 and with D = 1;
-* the spall strength rho0 c0 Delta u / 2 from the pull-back of the deck's first tracer
-  (a free-surface tracer; :mod:`sphinxpy.analysis.spall`), when the deck has one and its
-  material a Mie-Grueneisen EOS (rho0, c0).
+* the spall strength from the pull-back Delta u of the deck's first tracer (a free-surface
+  tracer), when the deck has one and its material a Mie-Grueneisen EOS (rho0, c0), read two
+  ways: the acoustic estimate rho0 c0 Delta u / 2 (:mod:`sphinxpy.analysis.spall`), and, for
+  a 1D flyer set-up, the spall stress whose instantaneous failure gives the same pull-back in
+  the exact solution of the impact (:func:`sphinxpy.analysis.spall_reference.
+  matched_flyer_reading`, cells of half the deck's dx).  Behind a flyer's step release the
+  acoustic estimate reads low (docs/fracture.md, section 15); the exact-solution reading is
+  the spall strength of a flyer run, and "n/a" with its reason where it has none.
 
 :func:`summary` gives mean and sample standard deviation of each, :func:`format_table` the
 report, :func:`write_csv` and :func:`plot_ensemble` the files.  Units: g, cm, us, Mbar.
@@ -34,7 +39,8 @@ MEASURES = {
     "largest": ("largest fragment, mass fraction", "", 1.0),
     "dust": ("dust (D = 1), mass fraction", "", 1.0),
     "damaged": ("damaged (D > 0), mass fraction", "", 1.0),
-    "spall_strength": ("spall strength rho0 c0 du/2", "GPa", 100.0),
+    "spall_strength": ("spall strength, acoustic rho0 c0 du/2", "GPa", 100.0),
+    "spall_matched": ("spall strength through the exact 1D solution", "GPa", 100.0),
 }
 
 
@@ -58,6 +64,11 @@ class Realisation:
         Mass fractions with D > 0 and with D >= 1.
     spall_strength : float
         rho0 c0 Delta u / 2 of the first tracer [Mbar] (NaN without a usable tracer).
+    spall_matched : float
+        The pull-back read through the exact 1D solution of the flyer impact [Mbar] (NaN
+        without a reading).
+    spall_note : str
+        Why there is no exact-solution reading ("" when there is one).
     wall : float
         Wall time of the run [s].
     """
@@ -71,6 +82,8 @@ class Realisation:
     damaged: float
     failed: float
     spall_strength: float
+    spall_matched: float
+    spall_note: str
     wall: float
 
     def measure(self, name: str) -> float:
@@ -78,7 +91,8 @@ class Realisation:
         return {"fragments": float(self.masses.size),
                 "largest": float(self.masses[0] / self.total_mass) if self.masses.size else 0.0,
                 "dust": self.dust_mass / self.total_mass, "damaged": self.damaged,
-                "spall_strength": self.spall_strength}[name]
+                "spall_strength": self.spall_strength,
+                "spall_matched": self.spall_matched}[name]
 
 
 def _tracer_material(sim):
@@ -112,7 +126,8 @@ def run_realisation(text: str, filename: str, seed: int, link: float = 1.0,
     """
     from sphinxpy import core
     from sphinxpy.analysis.fragments import Particles, find_fragments
-    from sphinxpy.analysis.spall import spall_strength
+    from sphinxpy.analysis.spall import pullback
+    from sphinxpy.analysis.spall_reference import flyer_of, matched_flyer_reading
     from sphinxpy.deck import parse_deck_text
     from sphinxpy.physics.damage import broken_pairs
     from sphinxpy.run import Simulation
@@ -126,7 +141,7 @@ def run_realisation(text: str, filename: str, seed: int, link: float = 1.0,
     sim.start()
     st, stop = sim.state, deck.section("time")["stop"]
     tracer = _tracer_material(sim)
-    strength = np.nan
+    strength, matched, note = np.nan, np.nan, "no free-surface tracer"
     if tracer is None:
         sim.advance_to(stop)
     else:
@@ -136,7 +151,14 @@ def run_realisation(text: str, filename: str, seed: int, link: float = 1.0,
         for k, t in enumerate(times):
             sim.advance_to(t)
             velocity[k] = st.v[tracer[0], 0]
-        strength = spall_strength(times, velocity, tracer[1], tracer[2])
+        top, low, _ = pullback(times, velocity)
+        strength = 0.5 * tracer[1] * tracer[2] * (top - low)
+        setup = flyer_of(deck)
+        if isinstance(setup, str):
+            note = setup
+        else:
+            dx = 0.5 * deck.section("resolution")["dx"]
+            matched, note = matched_flyer_reading(setup, sim.materials, times, top - low, dx)
     damage = st.dcbrt ** 3 if st.has("damage") else np.zeros(st.n)
     broken = broken_pairs(st.id, st.bonds_start, st.bonds) if st.has("damage") else None
     names = list(sim.materials.names)
@@ -146,7 +168,7 @@ def run_realisation(text: str, filename: str, seed: int, link: float = 1.0,
     return Realisation(int(seed), float(st.t), st.n, frags.fragments.mass.copy(), total,
                        float(frags.dust.mass[0]), float(st.m[damage > 0].sum() / total),
                        float(st.m[damage >= 1].sum() / total), float(strength),
-                       wallclock.perf_counter() - wall)
+                       float(matched), note, wallclock.perf_counter() - wall)
 
 
 def _run_one(args):
@@ -198,26 +220,40 @@ def summary(realisations) -> dict:
 
 
 def format_table(realisations, source: str = "") -> str:
-    """The report of ``sphinxpy ensemble``: one line per seed, then mean and scatter."""
+    """The report of ``sphinxpy ensemble``: one line per seed, then mean and scatter; the
+    exact-solution spall strength is shown beside the acoustic one, as "n/a" with the
+    reason where there is none."""
     names = [n for n in MEASURES if np.isfinite([r.measure(n) for r in realisations]).any()]
+    if "spall_strength" in names and "spall_matched" not in names:
+        names.append("spall_matched")
 
     def unit(n):
         return f" [{MEASURES[n][1]}]" if MEASURES[n][1] else ""
+
+    def cell(value, n):
+        return f"{value * MEASURES[n][2]:>18.5g}" if np.isfinite(value) else f"{'n/a':>18}"
 
     head = f"{'seed':>6} " + " ".join(f"{n + unit(n):>18}" for n in names) + f" {'wall [s]':>9}"
     lines = [f"ensemble of {len(realisations)} flaw realisations of {source}, final state at "
              f"t = {realisations[0].time:.6g} us, {realisations[0].particles} particles", "",
              head]
     for r in realisations:
-        lines.append(f"{r.seed:>6} " + " ".join(
-            f"{r.measure(n) * MEASURES[n][2]:>18.5g}" for n in names) + f" {r.wall:>9.1f}")
+        lines.append(f"{r.seed:>6} " + " ".join(cell(r.measure(n), n) for n in names)
+                     + f" {r.wall:>9.1f}")
     stats = summary(realisations)
-    lines.append(f"{'mean':>6} " + " ".join(f"{stats[n][0] * MEASURES[n][2]:>18.5g}"
-                                            for n in names))
-    lines.append(f"{'std':>6} " + " ".join(f"{stats[n][1] * MEASURES[n][2]:>18.5g}"
-                                           for n in names))
+    for k, label in ((0, "mean"), (1, "std")):
+        lines.append(f"{label:>6} " + " ".join(cell(stats[n][k], n) for n in names))
     lines += ["", "std: sample standard deviation over the seeds; fragments are counted with "
               "links of 1 (h_i + h_j)/2 between particles of D < 1 (sphinxpy fragments)"]
+    if "spall_strength" in names:
+        lines += ["spall_strength: the acoustic estimate rho0 c0 du/2 of the first tracer's "
+                  "pull-back du (reads low behind a flyer's step release: docs/fracture.md, "
+                  "section 15)",
+                  "spall_matched: the spall stress whose instantaneous failure gives the same "
+                  "pull-back in the exact 1D solution of the flyer impact (the spall strength of "
+                  "a flyer run)"]
+        notes = sorted({r.spall_note for r in realisations if not np.isfinite(r.spall_matched)})
+        lines += [f"spall_matched n/a: {note}" for note in notes]
     return "\n".join(lines)
 
 

@@ -8,9 +8,11 @@ In the acoustic approximation the tension the material carried when it opened is
 
 (Novikov, Divnov & Ivanov 1966; Kanel, Razorenov & Fortov, "Shock-wave phenomena and the
 properties of condensed matter", Springer 2004, ch. 4), rho0 [g/cm^3] and c0 [cm/us] the
-density and bulk sound speed of the material.  It assumes that the tension reaches the free
-surface ahead of the spall signal.  Behind a flyer's step release it does not: the spall
-signal overtakes the release within the spall layer, and the formula reads low
+density and bulk sound speed of the material.  It assumes an acoustic material and a
+ramped release: the tension at the spall plane made by the incident release alone, and
+reaching the free surface ahead of the spall signal.  Behind a flyer's step release it does
+not: the plane opens where the two releases meet, and in a nonlinear or elastic-plastic
+target the spall signal overtakes the release within the spall layer; the formula reads low
 (docs/fracture.md, section 15).  :mod:`sphinxpy.analysis.spall_reference` then reads the
 pull-back through an exact solution of the impact.
 """
@@ -19,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["pullback", "spall_strength"]
+__all__ = ["pullback"]
 
 
 def pullback(times, velocity, drop: float = 0.03):
@@ -62,20 +64,3 @@ def pullback(times, velocity, drop: float = 0.03):
     k = start + int(np.argmin(after[:end]))
     return float(top[start]), float(u[k]), float(t[k])
 
-
-def spall_strength(times, velocity, rho0: float, c0: float) -> float:
-    """rho0 c0 (u_top - u_min)/2 [Mbar] of a free-surface velocity history [cm/us].
-
-    Parameters
-    ----------
-    times : array_like
-        Sample times [us].
-    velocity : array_like
-        Free-surface velocity [cm/us].
-    rho0 : float
-        Density of the material [g/cm^3].
-    c0 : float
-        Its bulk sound speed [cm/us].
-    """
-    top, low, _ = pullback(times, velocity)
-    return 0.5 * rho0 * c0 * (top - low)

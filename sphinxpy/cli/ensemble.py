@@ -3,7 +3,9 @@
 The deck runs once per damage seed (first_seed, first_seed + 1, ...), in parallel processes
 where cores allow, without output files; the table of every seed with the mean and the
 scatter of the fragment count, the largest fragment, the dust, the damaged mass and the spall
-strength (from the deck's first tracer) goes to standard output, the same as CSV to
+strength (from the deck's first tracer: the acoustic estimate rho0 c0 du/2 and, for a 1D
+flyer deck, the exact-solution reading, or "n/a" with the reason) goes to standard output,
+the same as CSV to
 ``<deck>_ensemble.csv`` and a plot to ``<deck>_ensemble.png`` (or ``--csv``, ``--png``).
 """
 

@@ -24,6 +24,12 @@ a 0.4 cm target, the issue's case) and a triangular pulse for the spall strength
   the strain rate (the tension keeps rising while D grows); its spall strength at the run's
   rate is the tension at which eq. 21 with the flaws of the first particle to fail reaches
   D = 1 under the undamaged tension history, and the pull-back gives it within 15 %.
+* Strength, the literal formula where its assumptions hold: on an acoustic steel (linear
+  Hugoniot, s = 0; negligible yield) and a pulse with a plateau and a ramped tail, the exact
+  solution gives rho0 c0 Delta u / 2 = sigma* up to the resolution (-4 to -7 % at 0.0005
+  cm, the viscosity's spread of the spall signal), and every model's rho0 c0 Delta u / 2 is
+  within 15 % of its threshold at the run's strain rate.  A flyer on the same steel does not
+  qualify: its step release opens the plane where both releases meet, about half low.
 * Convergence: the plane's position at dx, dx/2, dx/4 (minimum pressure, whose threshold does
   not depend on the particles, without strength) and, with strength, at dx/4, dx/8, dx/16.
 """
@@ -33,7 +39,8 @@ import pytest
 
 from sphinxpy import probes
 from sphinxpy.analysis.spall import pullback
-from sphinxpy.analysis.spall_reference import free_surface_velocity, matched_spall_stress
+from sphinxpy.analysis.spall_reference import (free_surface_velocity, matched_spall_stress,
+                                              pulse_free_surface_velocity)
 from sphinxpy.deck import parse_deck_text
 from sphinxpy.materials import MaterialTable
 from sphinxpy.physics import damage_reference as dr
@@ -181,29 +188,31 @@ def test_spall_plane_opens_where_wave_interaction_predicts(name):
 
 
 def triangular_pulse(dx, model="damage = min-pressure  p_min = 30 kbar", amplitude=0.06,
-                     length=0.2, steps=20):
-    """A deck of a right-going triangular compression pulse (front amplitude [Mbar], linear
-    tail over length [cm], as a staircase of simple-wave states u = p/(rho0 c0)) in a hydro
-    steel target whose free surface is 0.3 cm ahead of the front."""
+                     length=0.2, steps=20, plateau=0.0, steel="strength = none"):
+    """A deck of a right-going compression pulse (front amplitude [Mbar], a plateau [cm] at
+    it behind the front, then a linear tail over length [cm], as a staircase of simple-wave
+    states u = p/(rho0 c0)) in a steel target whose free surface is 0.3 cm ahead of the
+    front; ``steel`` completes the material line (strength, or the acoustic steel)."""
     head = (f"title triangular pulse\ngeometry 1d\ntime stop = 1.6 us  cfl = 0.3\n"
             f"hydro density = continuity  smoothing = rate\nviscosity alpha = 1.0  beta = 2.0\n"
             f"resolution dx = {dx} cm  h_over_dx = 1.5\n"
-            f"material steel  preset = steel4340  eos = gruneisen  strength = none  {model}\n")
+            f"material steel  preset = steel4340  eos = gruneisen  {steel}  {model}\n")
     mats = MaterialTable.from_deck(parse_deck_text(
         head + "body box material = steel lower = 0 upper = 1 density = 7.83 energy = 0\n",
         filename="t.deck"))
     bodies = ["body box material = steel lower = -0.1 cm upper = 0 density = 7.83 energy = 0"]
-    for k in range(steps):
-        p = amplitude * (k + 0.5) / steps
+    edges = [k * length / steps for k in range(steps)] + [length, length + plateau]
+    for k in range(steps + (plateau > 0)):
+        p = amplitude * min((k + 0.5) / steps, 1.0)
         rho = RHO0 * (1.0 + p / (RHO0 * C0 ** 2))
         for _ in range(30):                 # Newton on P(rho, 0) = p
             pk, ck = probes.eos(mats, np.array([0]), np.array([rho]), np.array([0.0]))
             rho -= (pk[0] - p) / ck[0] ** 2
-        bodies.append(f"body box material = steel lower = {k * length / steps} cm upper = "
-                      f"{(k + 1) * length / steps} cm density = {float(rho)!r} g/cc energy = 0 "
+        bodies.append(f"body box material = steel lower = {edges[k]} cm upper = "
+                      f"{edges[k + 1]} cm density = {float(rho)!r} g/cc energy = 0 "
                       f"velocity = {float(p / (RHO0 * C0) * 1e4)!r} m/s")
-    bodies.append(f"body box material = steel lower = {length} cm upper = 0.5 cm "
-                  "density = 7.83 energy = 0")
+    bodies.append(f"body box material = steel lower = {length + plateau} cm upper = "
+                  f"{length + plateau + 0.3} cm density = 7.83 energy = 0")
     return head + "\n".join(bodies) + "\n"
 
 
@@ -380,4 +389,111 @@ def test_spall_strength_of_the_flyer_decks_read_through_the_exact_solution(name)
           f"t = {first[k]:.3f} us); free surface {top:.1f} -> {low:.1f} m/s; rho0 c0 du/2 = "
           f"{acoustic * 100:.2f} GPa ({acoustic / threshold - 1.0:+.1%}); through the exact "
           f"solution {matched * 100:.2f} GPa ({error:+.1%})")
+    assert abs(error) < 0.15, f"spall strength off by {error:+.1%} (tol 15 %)"
+
+
+#: The acoustic steel: steel4340's rho0 and c0 on the linear Hugoniot P = rho0 c0^2 (1 -
+#: rho0/rho) (Grueneisen with s = 0 and no Grueneisen term: rho c = rho0 c0 in compression,
+#: so compression and release waves keep their shape), yield 0.1 kbar (E stays defined for
+#: the strain activation of Benz-Asphaug and Grady-Kipp).
+ACOUSTIC = "s = 0  gamma0 = 0  gamma_a = 0  strength = epp  yield = 0.1 kbar"
+#: The acoustic pulse [Mbar, cm]: a 6 GPa front, a 0.1 cm plateau and a 0.4 cm linear tail.
+PULSE = {"amplitude": 0.06, "length": 0.4, "plateau": 0.1}
+#: Acoustic steel yield [Mbar]: the deviator 2Y/3 adds to -P in uniaxial tension.
+YIELD_LOW = 1e-4
+
+
+def acoustic_materials():
+    """Material table of the acoustic steel (the minimum-pressure deck with it)."""
+    text = deck_text("spall_1d_min_pressure", ("strength = epp", ACOUSTIC))
+    return MaterialTable.from_deck(parse_deck_text(text, filename="acoustic.deck"))
+
+
+def acoustic_pulse(name, dx):
+    """The acoustic pulse deck with the damage model (and constants) of deck ``name``."""
+    line = next(ln for ln in deck_text(name).splitlines() if ln.startswith("material"))
+    return triangular_pulse(dx, model=line[line.index("damage ="):], steel=ACOUSTIC, **PULSE)
+
+
+def test_reference_pullback_of_an_acoustic_pulse_reads_the_spall_stress():
+    """Where the pull-back formula's assumptions hold -- an acoustic material and a ramped
+    release (the tension at the spall plane made by the incident tail alone, the reflected
+    wave on its plateau) -- the exact solution gives rho0 c0 Delta u / 2 = sigma*, up to the
+    resolution: at 0.0005 cm within 8 % for sigma* = 2.5, 3.5, 4.5 GPa, and closer than at
+    0.001 cm.  Measured -8.8, -6.8, -6.0 % at 0.001 cm; -7.2, -5.7, -4.4 % at 0.0005 cm
+    (the artificial viscosity spreads the spall signal's compression front, whose foot
+    reaches the free surface early and ends the fall before its minimum; the error falls
+    about as dx^0.4)."""
+    mats = acoustic_materials()
+    times = np.arange(0.001, 1.8 + 1e-9, 0.001)
+    errors = {}
+    for dx in (0.001, 0.0005):
+        for stress in (0.025, 0.035, 0.045):
+            u = pulse_free_surface_velocity(mats, PULSE["amplitude"], PULSE["length"],
+                                            PULSE["plateau"], 0.3, RHO0, C0, stress, dx, times)
+            top, low, _ = pullback(times, u)
+            errors[dx, stress] = 0.5 * RHO0 * C0 * (top - low) / stress - 1.0
+    print("acoustic pulse, exact solution, rho0 c0 du/2 against sigma*: " + ", ".join(
+        f"{s * 100:.1f} GPa at {dx} cm {e:+.2%}" for (dx, s), e in errors.items()))
+    for stress in (0.025, 0.035, 0.045):
+        fine, coarse = errors[0.0005, stress], errors[0.001, stress]
+        assert abs(fine) < 0.08, f"sigma* {stress * 100} GPa: {fine:+.2%} (tol 8 %)"
+        assert abs(fine) < abs(coarse), f"no convergence: {coarse:+.2%} -> {fine:+.2%}"
+
+
+def test_pullback_of_an_acoustic_flyer_misses_the_spall_stress_by_about_half():
+    """A flyer's release is a step: on the acoustic steel the spall plane opens where the
+    flyer's release meets the target's reflected release, whose tension both make; the free
+    surface sees only the incident part.  Exact solution, sigma* = 3.5 GPa: rho0 c0 Delta u
+    / 2 more than 40 % low at 0.001 and 0.0005 cm, and no closer at the finer one (the step
+    has no ramp to sample; the reading follows the numerical width of the fronts).  Measured:
+    -50.2 % and -55.0 %."""
+    mats = acoustic_materials()
+    times = np.arange(EVERY, 2.4 + 1e-9, EVERY)
+    errors = []
+    for dx in (0.001, 0.0005):
+        u = free_surface_velocity(mats, FLYER, TARGET, IMPACT, RHO0, 0.035, dx, times)
+        top, low, _ = pullback(times, u)
+        errors.append(0.5 * RHO0 * C0 * (top - low) / 0.035 - 1.0)
+    print(f"acoustic flyer, exact solution: rho0 c0 du/2 {errors[0]:+.1%} (0.001 cm), "
+          f"{errors[1]:+.1%} (0.0005 cm) against sigma* = 3.5 GPa")
+    assert max(errors) < -0.4 and errors[1] <= errors[0], errors
+
+
+def test_acoustic_spall_strength_minimum_pressure():
+    """The literal check, fast case: minimum pressure (p_min = 3.5 GPa) on the acoustic
+    pulse at dx = 0.001 cm, rho0 c0 Delta u / 2 within 15 % of its threshold, the tension
+    p_min + 2Y/3.  Measured: -10.1 % (the exact solution: -6.8 % at 0.001 cm)."""
+    _, _, times, u = run(acoustic_pulse("spall_1d_min_pressure", 0.001), 1.6)
+    top, low, _ = pullback(times, u)
+    sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    threshold = FIXED["spall_1d_min_pressure"] + 2.0 * YIELD_LOW / 3.0
+    error = sigma / threshold - 1.0
+    print(f"acoustic pulse, minimum pressure: free surface {top:.1f} -> {low:.1f} m/s, "
+          f"rho0 c0 du/2 = {sigma * 100:.3f} GPa against {threshold * 100:.3f} GPa "
+          f"({error:+.1%})")
+    assert abs(error) < 0.15, f"spall strength off by {error:+.1%} (tol 15 %)"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", MODELS)
+def test_acoustic_spall_strength_of_every_model(name):
+    """The literal check of the issue: each model (its deck's damage line) on the acoustic
+    pulse at dx = 0.0005 cm, rho0 c0 Delta u / 2 within 15 % of the model's threshold at the
+    run's strain rate (the tension sigma_1 at which the first particle fails under the
+    tension history of the run without fracture: first_failures).  Measured: SPHSF -6.8 %,
+    Benz-Asphaug -7.4 %, Grady-Kipp -4.4 %, Cagnoux-Glenn -10.7 %, minimum pressure
+    -10.2 %, bonds -9.8 %."""
+    text = acoustic_pulse(name, 0.0005)
+    initial = Simulation(parse_deck_text(text, filename="pulse.deck")).state
+    x0, first, load = first_failures(name, text, initial, 1.6)
+    k = int(np.argmin(first))
+    threshold = float(load[k])
+    _, _, times, u = run(text, 1.6)
+    top, low, _ = pullback(times, u)
+    sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    error = sigma / threshold - 1.0
+    print(f"{name}, acoustic pulse: threshold {threshold * 100:.3f} GPa (first failure at "
+          f"x0 = {x0[k]:.4f} cm, t = {first[k]:.3f} us); free surface {top:.1f} -> {low:.1f} "
+          f"m/s; rho0 c0 du/2 = {sigma * 100:.3f} GPa ({error:+.1%})")
     assert abs(error) < 0.15, f"spall strength off by {error:+.1%} (tol 15 %)"
