@@ -203,7 +203,7 @@ def triangular_pulse(dx, model="damage = min-pressure  p_min = 30 kbar", amplitu
     bodies = ["body box material = steel lower = -0.1 cm upper = 0 density = 7.83 energy = 0"]
     edges = [k * length / steps for k in range(steps)] + [length, length + plateau]
     for k in range(steps + (plateau > 0)):
-        p = amplitude * min((k + 0.5) / steps, 1.0)
+        p = amplitude * (k + 0.5) / steps if k < steps else amplitude
         rho = RHO0 * (1.0 + p / (RHO0 * C0 ** 2))
         for _ in range(30):                 # Newton on P(rho, 0) = p
             pk, ck = probes.eos(mats, np.array([0]), np.array([rho]), np.array([0.0]))
