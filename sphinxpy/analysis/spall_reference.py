@@ -282,8 +282,10 @@ def matched_flyer_reading(setup: Flyer, mats, times, measured: float, dx: float,
     dx : float
         Cell size of the reference [cm].
     sensitivity : float
-        Least d(pull-back)/d(spall stress) at the match, in units of the acoustic 2/(rho0 c0),
-        for the pull-back to carry the spall stress.
+        Least mean slope of the reference's pull-back over spall stresses from half the
+        match to the match, in units of the acoustic 2/(rho0 c0), for the pull-back to carry
+        the spall stress (an elastic-plastic target's pull-back stays at its elastic release
+        over a range of spall stresses: a pull-back a little above it would match far off).
 
     Returns
     -------
@@ -308,7 +310,7 @@ def matched_flyer_reading(setup: Flyer, mats, times, measured: float, dx: float,
     if not (pull(bracket[0]) - measured) * (pull(bracket[1]) - measured) < 0.0:
         return np.nan, "the pull-back lies outside the reference's range"
     stress = matched_spall_stress(measured, solve, bracket)
-    slope = (pull(1.05 * stress) - pull(0.95 * stress)) / (0.1 * stress)
+    slope = (pull(stress) - pull(0.5 * stress)) / (0.5 * stress)
     if slope < sensitivity * 2.0 / (setup.rho0 * c0):
         return np.nan, "the pull-back does not see the spall stress (elastic release)"
     return stress, ""
