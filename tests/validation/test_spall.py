@@ -497,3 +497,26 @@ def test_acoustic_spall_strength_of_every_model(name):
           f"x0 = {x0[k]:.4f} cm, t = {first[k]:.3f} us); free surface {top:.1f} -> {low:.1f} "
           f"m/s; rho0 c0 du/2 = {sigma * 100:.3f} GPa ({error:+.1%})")
     assert abs(error) < 0.15, f"spall strength off by {error:+.1%} (tol 15 %)"
+
+
+@pytest.mark.slow
+def test_exact_solution_reading_refuses_the_elastic_plastic_plateau():
+    """The decks' steel: SPH's pull-back on decks/spall_1d_cagnoux_glenn.deck (rho0 c0 du/2 =
+    2.04 GPa at dx = 0.002 cm, measured) lies just above the reference's plateau (1.86 GPa,
+    the elastic release); read through the reference at dx/2 = 0.001 cm, as `sphinxpy
+    ensemble` does, it has no exact-solution reading (the pull-back barely rises from half
+    the match to it), instead of a match far above the model's 3.15-3.85 GPa.  The same
+    deck's steel with the yield at 0.1 kbar and its measured pull-back (2.28 GPa at 0.001
+    cm) reads 3.5 GPa."""
+    from sphinxpy.analysis.spall_reference import flyer_of, matched_flyer_reading
+    times = np.arange(0.005, 2.4, 0.005)
+    for changes, acoustic, expected in (((), 0.0204, None), ((LOW_YIELD,), 0.0228, 0.035)):
+        deck = parse_deck_text(deck_text("spall_1d_cagnoux_glenn", *changes), filename="d.deck")
+        stress, note = matched_flyer_reading(flyer_of(deck), MaterialTable.from_deck(deck),
+                                             times, 2.0 * acoustic / (RHO0 * C0), 0.001)
+        print(f"acoustic {acoustic * 100:.2f} GPa: exact-solution reading "
+              f"{stress * 100:.3f} GPa {note}")
+        if expected is None:
+            assert np.isnan(stress) and "does not see" in note, (stress, note)
+        else:
+            assert abs(stress / expected - 1.0) < 0.05, f"{stress} against {expected} (tol 5 %)"
