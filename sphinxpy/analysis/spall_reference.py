@@ -151,6 +151,7 @@ def evolve(mats, x, u, rho, spall_stress: float, times, material: int = 0, cfl: 
     n = x.size - 1
     vol = np.diff(x)
     mass = rho * vol
+    rho = mass / vol                                    # the density of the cells' masses
     node_mass = np.concatenate(([0.5 * mass[0]], 0.5 * (mass[:-1] + mass[1:]), [0.5 * mass[-1]]))
     mat = np.full(n, material, dtype=np.int32)
     e, s = np.zeros(n), np.zeros(n)
