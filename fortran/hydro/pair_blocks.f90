@@ -3,7 +3,8 @@
 !! and the particle's own image at r = 0) are packed into short contiguous arrays with their
 !! kernel gradient (pair_kernel), v_ij and viscosity (viscosity), formed in loops without
 !! branches that the compiler vectorises, by the same operations as one pair at a time: the
-!! same bits.
+!! same bits.  MLS keeps the coincident pairs (r = 0, 1/r taken as 0 as pair_gradient does):
+!! their grad W_ij vanishes but W_ij does not.
 module pair_blocks
  use sph_kinds, only: dp, i8
  use pair_kernel, only: pair_h, pair_inside, shape_values
@@ -38,8 +39,9 @@ contains
 
  !> The pairs of particle i's list entries kb .. ke (at most `block`) packed into pb, with
  !! grad_i W_ij (pair_kernel's pair_gradient), v_ij and Pi_ij; nn counts the pairs inside the
- !! support that the rule keeps (r = 0 included).
- subroutine pack_pairs(cache, visc, rule, ndim, i, kb, ke, nlist, pb, nn)
+ !! support that the rule keeps (r = 0 included); with coincident, the pairs at r = 0 are
+ !! packed too.
+ subroutine pack_pairs(cache, visc, rule, ndim, i, kb, ke, nlist, pb, nn, coincident)
   type(force_cache), intent(in) :: cache
   type(viscosity_params), intent(in) :: visc
   type(pair_rule), intent(in) :: rule
@@ -48,10 +50,13 @@ contains
   integer, intent(in) :: nlist(*)
   type(pair_block), intent(inout) :: pb
   integer, intent(inout) :: nn
+  logical, intent(in), optional :: coincident   !< also pack the pairs at r = 0 (MLS)
   real(dp) :: xi(3), vi(3), hi, hd(block), df(block), vdotx
-  logical :: inside(block)
+  logical :: inside(block), keep0
   integer :: k, m, nb, j, c
 
+  keep0 = .false.
+  if (present(coincident)) keep0 = coincident
   xi = cache%hot(c_x:c_x+2,i)
   vi = cache%hot(c_v:c_v+2,i)
   hi = cache%hot(c_h,i)
@@ -73,7 +78,7 @@ contains
                                               cache%hot(c_p,pb%j(k)))
    enddo
   endif
-  ! packed in place: the pairs inside the support at a distance r > 0
+  ! packed in place: the pairs inside the support at a distance r > 0 (or any, keep0)
   m = 0
   do k = 1, nb
    nn = nn + merge(1, 0, inside(k))
@@ -81,7 +86,7 @@ contains
    pb%dx(m+1,:) = pb%dx(k,:)
    pb%r2(m+1) = pb%r2(k)
    pb%hij(m+1) = pb%hij(k)
-   m = m + merge(1, 0, inside(k) .and. pb%r2(k) > 0.0_dp)
+   m = m + merge(1, 0, inside(k) .and. (keep0 .or. pb%r2(k) > 0.0_dp))
   enddo
   pb%m = m
   if (m == 0) return
@@ -89,6 +94,9 @@ contains
   do k = 1, m
    pb%hinv(k) = 1.0_dp/pb%hij(k)
    pb%rinv(k) = 1.0_dp/sqrt(pb%r2(k))
+  enddo
+  if (keep0) pb%rinv(1:m) = merge(pb%rinv(1:m), 0.0_dp, pb%r2(1:m) > 0.0_dp)
+  do k = 1, m
    hd(k) = cache%kern%sigma*h_power(pb%hinv(k), ndim)
    pb%q(k) = pb%r2(k)*pb%rinv(k)*pb%hinv(k)
   enddo
