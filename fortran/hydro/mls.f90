@@ -47,7 +47,8 @@ module sph_mls
  use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
- public :: basis_size, mls_kinematics, mls_shape_gradient, mls_shape_sums, mls_ghost_coefficients
+ public :: basis_size, mls_kinematics, mls_shape_gradient, mls_shape_gradients, mls_shape_sums, &
+           mls_ghost_coefficients
 
  real(dp), parameter, public :: cond_max = 1.0e7_dp     !< condition-number guard of A_i
  real(dp), parameter :: pivot_tol = 1.0e-13_dp          !< vanishing pivot, relative
@@ -106,6 +107,53 @@ contains
   enddo
   gphi = gw*c(0) + w*c(1:3)
  end function mls_shape_gradient
+
+ !> Gradients g(k,:) = grad phi_j(x_i) [1/cm] (eq. 25) of m pairs (i, j_k) of particle i, from
+ !! its coefficients ci, x_ij (dx(k,:)) [cm], h_i [cm], W_ij (w) [cm^-d] and grad_i W_ij (gw)
+ !! [cm^-(d+1)], each as mls_shape_gradient forms it: the basis functions outer, the pairs
+ !! inner, loops the compiler vectorises, each pair's sums in the same order (the same bits).
+ pure subroutine mls_shape_gradients(mb, ndim, ci, ld, m, dx, hi, w, gw, g)
+  integer, intent(in) :: mb, ndim, ld, m       !< basis size; leading dimension; pairs
+  real(dp), intent(in) :: ci(0:3,mb)           !< gamma_i, grad gamma_i [1, 1/cm]
+  real(dp), intent(in) :: dx(ld,3), hi, w(m), gw(ld,3)
+  real(dp), intent(out) :: g(ld,3)
+  real(dp) :: xi(ld,3), c(ld,0:3)
+  integer :: k, a, b, t, d
+  do a = 1, 3
+   do k = 1, m
+    xi(k,a) = -dx(k,a)/hi
+   enddo
+  enddo
+  do d = 0, 3
+   c(1:m,d) = ci(d,1)
+  enddo
+  t = 1                    ! basis function t: 1, xi_a, then xi_a xi_b (a <= b), as basis
+  do a = 1, ndim
+   if (t == mb) exit
+   t = t + 1
+   do d = 0, 3
+    do k = 1, m
+     c(k,d) = c(k,d) + ci(d,t)*xi(k,a)
+    enddo
+   enddo
+  enddo
+  do a = 1, ndim
+   do b = a, ndim
+    if (t == mb) exit
+    t = t + 1
+    do d = 0, 3
+     do k = 1, m
+      c(k,d) = c(k,d) + ci(d,t)*(xi(k,a)*xi(k,b))
+     enddo
+    enddo
+   enddo
+  enddo
+  do a = 1, 3
+   do k = 1, m
+    g(k,a) = gw(k,a)*c(k,0) + w(k)*c(k,a)
+   enddo
+  enddo
+ end subroutine mls_shape_gradients
 
  !> gamma_i and grad gamma_i (eqs. 25, 27) from A_i and grad A_i, falling back in order.
  pure subroutine mls_coefficients(ndim, order, mb, npts, hi, amat, damat, coef, used)

@@ -27,20 +27,33 @@
 !!
 !! Fused mode (no Balsara switch): L_i is formed here from the g_ij of the momentum sum, after
 !! the A_i pass of sph_mls, and SPH particles' velocity gradients with the volumes of eq. 11.
+!!
+!! The loop over a particle's neighbours runs in blocks of packed pairs, as pass2_sph's does
+!! (pair_blocks' pack_pairs, the coincident pairs kept: their W_ij counts): W_ij, the shape
+!! function gradients g_ij and g_ji (sph_mls's mls_shape_gradients) and each term formed
+!! over the block in loops the compiler vectorises, then the sums in list order, by the same
+!! operations as one pair at a time: the same bits.
 module pass2_mls
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_gradient, pair_w
- use pair_cache, only: force_cache, c_x, c_v, c_h, c_m, c_rho, c_prho2, c_cs, c_fbal, c_vol, &
-                       c_p
- use viscosity, only: viscosity_params, pair_viscosity
- use sph_artificial_stress, only: pair_factor, art_pair_terms
+ use kernel_cubic, only: h_power
+ use pair_kernel, only: shape_values
+ use pair_cache, only: force_cache, c_h, c_m, c_rho, c_prho2, c_cs, c_vol, c_p
+ use pair_blocks, only: pair_block, block, pack_pairs
+ use viscosity, only: viscosity_params
+ use sph_artificial_stress, only: art_block_terms
  use sph_kinematics, only: velocity_rates
- use sph_mls, only: mls_shape_gradient, max_basis
- use damage_pairs, only: pair_rule, pair_cut
+ use sph_mls, only: mls_shape_gradient, mls_shape_gradients, max_basis
+ use damage_pairs, only: pair_rule
  use utils_tensor, only: voigt_dot, voigt_contract
  implicit none
  private
  public :: forces_mls
+
+ !> What a particle's pair sums need of forces_mls's arguments.
+ type :: pass_options
+  integer :: ndim = 3, mb = 4, nexp = 4
+  logical :: strength = .false., art = .false., fused = .false., volumes = .false.
+ end type pass_options
 
 contains
 
@@ -68,127 +81,171 @@ contains
   type(pair_rule), intent(in) :: rule    !< pairs cut by damage or broken bonds
   integer, intent(in) :: todo(:)         !< size n: only the particles with todo = 1; else all
   real(dp), intent(inout) :: rowsum(:)   !< size n: h_i sum_j |g_ij| of the MLS particles
-  real(dp) :: dx(3), dv(3), gw(3), gk(3), g1(3), g2(3), gv(3,3), tg(3), sgi(6), &
-              rij(6), ri(6), asd(3), ci(0:3,max_basis), r2, rinv, hij, hinv, hd, vdotx, muabs, &
-              pij, pri, ai(3), dei, mumax, mj, fij, w, voli, rowm, hi, rr, gsum(3)
-  logical :: mls_i, mls_j
-  type(pair_kernel_t) :: kc
-  integer(i8) :: k
-  integer :: i, j, c, nn
+  type(pass_options) :: opt
+  real(dp) :: gv(3,3), ai(3), asd(3), gsum(3), dei, mumax, rowm, voli, hi
+  logical :: mls_i
+  integer :: i, nn
 
-  kc = cache%kern
+  opt = pass_options(ndim, mb, nexp, strength, art, fused, volumes)
   !$omp parallel do default(none) schedule(dynamic, pair_chunk) if(n >= min_parallel) &
-  !$omp shared(n, ndim, strength, art, nexp, visc, cache, nstart, nlist, mb, coef, mls_flag) &
-  !$omp shared(fused, volumes, kc, a, dedt, vsig, drhodt, divv, curlv, nneigh, gradv) &
-  !$omp private(j, k, c, nn, dx, dv, gw, gk, g1, g2, gv, tg, sgi, rij, asd, ci, r2, rinv, hij) &
-  !$omp private(hinv, hd, vdotx, muabs, pij, pri, ai, dei, mumax, mj, fij, w, voli, rowm, hi) &
-  !$omp private(mls_i, mls_j, ri, rr, gsum) shared(rule, todo, rowsum)
+  !$omp shared(n, opt, visc, cache, nstart, nlist, coef, mls_flag, a, dedt, vsig, drhodt) &
+  !$omp shared(divv, curlv, nneigh, gradv, rule, todo, rowsum) &
+  !$omp private(gv, ai, asd, gsum, dei, mumax, rowm, voli, hi, mls_i, nn)
   do i = 1, n
    if (size(todo) == n) then
     if (todo(i) /= 1) cycle
    endif
-   hi = cache%hot(c_h,i)
-   pri = cache%hot(c_prho2,i)
-   sgi = 0.0_dp
-   if (strength) sgi = cache%srho2(:,i)
-   if (art) ri = cache%rart(:,i)
-   ai = 0.0_dp
-   asd = 0.0_dp
-   rowm = 0.0_dp
-   gsum = 0.0_dp
    mls_i = mls_flag(i) == 1
-   if (mls_i) ci(:,1:mb) = coef(:,:,i)
+   call particle_sums(i, mls_i, opt, visc, cache, nstart(i), nstart(i+1) - 1, nlist, coef, &
+                      mls_flag, rule, ai, dei, mumax, gv, nn, asd, gsum, rowm)
+   hi = cache%hot(c_h,i)
    voli = cache%hot(c_vol,i)
-   dei = 0.0_dp
-   mumax = 0.0_dp
-   gv = 0.0_dp
-   nn = 0
-   do k = nstart(i), nstart(i+1) - 1
-    j = nlist(k)
-    dx = cache%hot(c_x:c_x+2,i) - cache%hot(c_x:c_x+2,j)
-    r2 = dx(1)*dx(1) + dx(2)*dx(2) + dx(3)*dx(3)
-    hij = pair_h(hi, cache%hot(c_h,j))
-    if (.not. pair_inside(kc, r2, hij)) cycle
-    if (rule%active) then
-     if (pair_cut(rule, i, j, cache%hot(c_p,i) + cache%hot(c_p,j))) cycle
-    endif
-    nn = nn + 1                  ! (a coincident neighbour still has W(0))
-    call pair_gradient(kc, dx, r2, hij, hinv, rinv, hd, gw)
-    dv = cache%hot(c_v:c_v+2,i) - cache%hot(c_v:c_v+2,j)
-    if (fused .and. .not. mls_i) then
-     gk = gw*cache%hot(c_vol,j)
-     do c = 1, 3
-      gv(:,c) = gv(:,c) + dv*gk(c)
-     enddo
-    endif
-    vdotx = dv(1)*dx(1) + dv(2)*dx(2) + dv(3)*dx(3)
-    mj = cache%hot(c_m,j)
-    call pair_viscosity(visc, vdotx, r2, hij, cache%hot(c_cs,i), cache%hot(c_cs,j), &
-                        cache%hot(c_fbal,i), cache%hot(c_fbal,j), cache%hot(c_rho,i), &
-                        cache%hot(c_rho,j), pij, muabs)
-    mumax = max(mumax, muabs)
-    if (art) call art_pair_terms(mj*pair_factor(kc, cache%spacing(i), cache%spacing(j), &
-                                                r2*rinv*hinv, hinv, nexp), &
-                                 ri, cache%rart(:,j), gw, dv, ai, dei)
-    ! Each particle's stress acts through its own method's gradient: MLS, with
-    ! g1 = grad phi_j(x_i) and g2 = grad phi_i(x_j) (force in asd), or SPH (eq. 8);
-    ! either part is antisymmetric on its own, so methods may differ per material.
-    mls_j = mls_flag(j) == 1
-    if (mls_i .or. mls_j) w = pair_w(kc, r2, rinv, hinv, hd)
-    if (mls_i) then
-     g1 = mls_shape_gradient(mb, ndim, ci(:,1:mb), -dx/hi, w, gw)
-     rowm = rowm + sqrt(g1(1)*g1(1) + g1(2)*g1(2) + g1(3)*g1(3))
-     gsum = gsum + g1                          ! sum_j g_ij: V_i sigma_i . gsum after the loop
-     if (fused) then                          ! L_i = sum_j (v_j - v_i) g1
-      do c = 1, 3
-       gv(:,c) = gv(:,c) + dv*g1(c)
-      enddo
-     endif
-    else
-     rr = 1.0_dp
-     if (volumes) rr = cache%hot(c_rho,i)/cache%hot(c_rho,j)
-     ai = ai - (mj*rr*pri)*gw
-     dei = dei + mj*rr*pri*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
-     if (strength) then
-      tg = voigt_dot(rr*sgi, gw)
-      ai = ai + mj*tg
-      dei = dei - mj*(dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
-     endif
-    endif
-    if (mls_j) then
-     g2 = mls_shape_gradient(mb, ndim, coef(:,:,j), dx/cache%hot(c_h,j), w, -gw)
-     asd = asd + (cache%hot(c_vol,j)*cache%hot(c_p,j))*g2
-     if (strength) asd = asd - cache%hot(c_vol,j)*voigt_dot(cache%s(:,j), g2)
-    else
-     rr = 1.0_dp
-     if (volumes) rr = cache%hot(c_rho,j)/cache%hot(c_rho,i)
-     ai = ai - (mj*rr*cache%hot(c_prho2,j))*gw
-     if (strength) ai = ai + mj*voigt_dot(rr*cache%srho2(:,j), gw)
-    endif
-    ai = ai - mj*pij*gw
-    dei = dei + mj*0.5_dp*pij*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
-   enddo
-   if (fused) then
+   if (opt%fused) then
     nneigh(i) = nn
     call velocity_rates(gv, 1.0_dp, cache%hot(c_rho,i), divv(i), drhodt(i), curlv(i))
-    if (strength) gradv(:,:,i) = -gv
+    if (opt%strength) gradv(:,:,i) = -gv
    endif
    if (mls_i) then
     dei = dei - cache%hot(c_p,i)*divv(i)/cache%hot(c_rho,i)
-    if (strength) dei = dei + voigt_contract(cache%s(:,i), gradv(:,:,i))/cache%hot(c_rho,i)
-   endif
-   if (mls_i) then
+    if (opt%strength) dei = dei + voigt_contract(cache%s(:,i), gradv(:,:,i))/cache%hot(c_rho,i)
     asd = asd - (voli*cache%hot(c_p,i))*gsum
-    if (strength) asd = asd + voli*voigt_dot(cache%s(:,i), gsum)
+    if (opt%strength) asd = asd + voli*voigt_dot(cache%s(:,i), gsum)
    endif
    ai = ai + asd/cache%hot(c_m,i)
    a(:,i) = ai
    dedt(i) = dei
    vsig(i) = cache%hot(c_cs,i) + 1.2_dp*(visc%alpha*cache%hot(c_cs,i) + visc%beta*mumax)
-   if (rowm*hi > kc%grad_norm) vsig(i) = vsig(i)*(rowm*hi/kc%grad_norm)
+   if (rowm*hi > cache%kern%grad_norm) vsig(i) = vsig(i)*(rowm*hi/cache%kern%grad_norm)
    if (size(rowsum) == n) rowsum(i) = rowm*hi
   enddo
   !$omp end parallel do
  end subroutine forces_mls
+
+ !> Particle i's pair sums over its list entries k1 .. k2: acceleration ai [cm/us^2] less the
+ !! MLS stress terms asd [g cm/us^2] (the neighbours' V_j sigma_j . g_ji), heating dei
+ !! [cm^2/us^3], max |mu_ij| [cm/us], the velocity gradient gv [1/us] (fused), the count nn of
+ !! pairs inside the support and, for an MLS particle (mls_i), sum_j g_ij [1/cm] and
+ !! sum_j |g_ij| [1/cm].
+ subroutine particle_sums(i, mls_i, opt, visc, cache, k1, k2, nlist, coef, mls_flag, rule, ai, &
+                          dei, mumax, gv, nn, asd, gsum, rowm)
+  integer, intent(in) :: i
+  logical, intent(in) :: mls_i
+  type(pass_options), intent(in) :: opt
+  type(viscosity_params), intent(in) :: visc
+  type(force_cache), intent(in) :: cache
+  integer(i8), intent(in) :: k1, k2
+  integer, intent(in) :: nlist(*)
+  real(dp), intent(in) :: coef(0:3,opt%mb,*)
+  integer, intent(in) :: mls_flag(*)
+  type(pair_rule), intent(in) :: rule
+  real(dp), intent(out) :: ai(3), dei, mumax, gv(3,3), asd(3), gsum(3), rowm
+  integer, intent(out) :: nn
+  type(pair_block) :: pb
+  ! per pair: W_ij, g_ij (g1) and g_ji (g2), |g_ij|, the MLS stress force of j (fs), the
+  ! artificial stress (da_art, de_art, with fij) and the SPH halves' frames
+  real(dp) :: w(block), hd(block), g1(block,3), g2(block,3), gn(block), fs(block,3), &
+              da_art(block,3), de_art(block), fij(block), rr(block), ci(0:3,max_basis)
+  logical :: mls_j(block)
+  real(dp) :: hi, pri, sgi(6), tg(3), dv(3), gw(3), mj, rrk, vj
+  integer(i8) :: kb
+  integer :: k, m, c, j
+
+  hi = cache%hot(c_h,i)
+  pri = cache%hot(c_prho2,i)
+  if (mls_i) ci(:,1:opt%mb) = coef(:,:,i)
+  sgi = 0.0_dp
+  if (opt%strength) sgi = cache%srho2(:,i)
+  ai = 0.0_dp
+  asd = 0.0_dp
+  rowm = 0.0_dp
+  gsum = 0.0_dp
+  dei = 0.0_dp
+  mumax = 0.0_dp
+  gv = 0.0_dp
+  nn = 0
+  rr = 1.0_dp
+  do kb = k1, k2, block
+   call pack_pairs(cache, visc, rule, opt%ndim, i, kb, min(kb + block - 1, k2), nlist, pb, nn, &
+                   coincident=.true.)
+   m = pb%m
+   if (m == 0) cycle
+   ! W_ij = sigma_d h_ij^-d f(q), as pair_kernel's pair_w
+   do k = 1, m
+    hd(k) = cache%kern%sigma*h_power(pb%hinv(k), opt%ndim)
+   enddo
+   call shape_values(cache%kern, m, pb%q, .false., w)
+   do k = 1, m
+    w(k) = hd(k)*w(k)
+    mls_j(k) = mls_flag(pb%j(k)) == 1
+   enddo
+   if (mls_i) then               ! g_ij = grad phi_j(x_i) and |g_ij|
+    call mls_shape_gradients(opt%mb, opt%ndim, ci, block, m, pb%dx, hi, w, pb%gw, g1)
+    do k = 1, m
+     gn(k) = sqrt(g1(k,1)*g1(k,1) + g1(k,2)*g1(k,2) + g1(k,3)*g1(k,3))
+    enddo
+   endif
+   if (any(mls_j(1:m))) then     ! g_ji = grad phi_i(x_j), j's force V_j sigma_j . g_ji
+    do k = 1, m
+     j = pb%j(k)
+     if (.not. mls_j(k)) cycle
+     g2(k,:) = mls_shape_gradient(opt%mb, opt%ndim, coef(:,:,j), pb%dx(k,:)/cache%hot(c_h,j), &
+                                  w(k), -pb%gw(k,:))
+     fs(k,:) = (cache%hot(c_vol,j)*cache%hot(c_p,j))*g2(k,:)
+    enddo
+   endif
+   if (opt%art) call art_block_terms(cache, i, pb, rr, opt%nexp, fij, da_art, de_art)
+   ! the sums, in list order
+   do k = 1, m
+    j = pb%j(k)
+    dv = pb%dv(k,:)
+    gw = pb%gw(k,:)
+    mj = pb%mj(k)
+    if (opt%fused .and. .not. mls_i) then
+     vj = cache%hot(c_vol,j)
+     do c = 1, 3
+      gv(:,c) = gv(:,c) + dv*(gw(c)*vj)
+     enddo
+    endif
+    mumax = max(mumax, pb%muabs(k))
+    if (opt%art) then
+     ai = ai + da_art(k,:)
+     dei = dei - de_art(k)
+    endif
+    ! Each particle's stress acts through its own method's gradient: MLS, with
+    ! g1 = grad phi_j(x_i) and g2 = grad phi_i(x_j) (force in asd), or SPH (eq. 8);
+    ! either part is antisymmetric on its own, so methods may differ per material.
+    if (mls_i) then
+     rowm = rowm + gn(k)
+     gsum = gsum + g1(k,:)                    ! sum_j g_ij: V_i sigma_i . gsum after the loop
+     if (opt%fused) then                      ! L_i = sum_j (v_j - v_i) g1
+      do c = 1, 3
+       gv(:,c) = gv(:,c) + dv*g1(k,c)
+      enddo
+     endif
+    else
+     rrk = 1.0_dp
+     if (opt%volumes) rrk = cache%hot(c_rho,i)/cache%hot(c_rho,j)
+     ai = ai - (mj*rrk*pri)*gw
+     dei = dei + mj*rrk*pri*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
+     if (opt%strength) then
+      tg = voigt_dot(rrk*sgi, gw)
+      ai = ai + mj*tg
+      dei = dei - mj*(dv(1)*tg(1) + dv(2)*tg(2) + dv(3)*tg(3))
+     endif
+    endif
+    if (mls_j(k)) then
+     asd = asd + fs(k,:)
+     if (opt%strength) asd = asd - cache%hot(c_vol,j)*voigt_dot(cache%s(:,j), g2(k,:))
+    else
+     rrk = 1.0_dp
+     if (opt%volumes) rrk = cache%hot(c_rho,j)/cache%hot(c_rho,i)
+     ai = ai - (mj*rrk*cache%hot(c_prho2,j))*gw
+     if (opt%strength) ai = ai + mj*voigt_dot(rrk*cache%srho2(:,j), gw)
+    endif
+    ai = ai - mj*pb%pij(k)*gw
+    dei = dei + mj*0.5_dp*pb%pij(k)*(dv(1)*gw(1) + dv(2)*gw(2) + dv(3)*gw(3))
+   enddo
+  enddo
+ end subroutine particle_sums
 
 end module pass2_mls
