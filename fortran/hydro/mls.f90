@@ -41,7 +41,9 @@
 !! particles that fail it and their neighbours.
 module sph_mls
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w, shape_values
+ use kernel_cubic, only: h_power
+ use pair_blocks, only: block
  use sph_kinematics, only: velocity_rates
  use bnd_ghosts, only: ghost_list, ghost_columns
  use damage_pairs, only: pair_rule, pair_cut
@@ -58,6 +60,16 @@ module sph_mls
  !> Largest basis (quadratic in 3D).  Local arrays have this fixed size: arrays sized
  !! by a dummy argument would be heap-allocated by gfortran at every call of the pair loops.
  integer, parameter, public :: max_basis = 10
+
+ !> A particle's pairs inside the support, as pass 1 keeps them for its sums (support_pairs).
+ type :: walk_pairs
+  real(dp), allocatable :: dx(:,:)      !< x_ij [cm] (pair, 3)
+  real(dp), allocatable :: r2(:), hij(:) !< r_ij^2 [cm^2], h_ij [cm] (then 1/r_ij [1/cm], q_ij)
+  real(dp), allocatable :: w(:)         !< W_ij [cm^-d]
+  real(dp), allocatable :: gw(:,:)      !< grad_i W_ij [cm^-(d+1)] (pair, 3)
+  real(dp), allocatable :: g(:,:)       !< scratch: grad phi_j(x_i) [1/cm] (pair, 3)
+  integer, allocatable :: j(:)          !< neighbour j
+ end type walk_pairs
 
 contains
 
@@ -111,46 +123,50 @@ contains
  !> Gradients g(k,:) = grad phi_j(x_i) [1/cm] (eq. 25) of m pairs (i, j_k) of particle i, from
  !! its coefficients ci, x_ij (dx(k,:)) [cm], h_i [cm], W_ij (w) [cm^-d] and grad_i W_ij (gw)
  !! [cm^-(d+1)], each as mls_shape_gradient forms it: the basis functions outer, the pairs
- !! inner, loops the compiler vectorises, each pair's sums in the same order (the same bits).
+ !! inner (in chunks of `block`, so that the scratch has a fixed size), loops the compiler
+ !! vectorises, each pair's sums in the same order (the same bits).
  pure subroutine mls_shape_gradients(mb, ndim, ci, ld, m, dx, hi, w, gw, g)
   integer, intent(in) :: mb, ndim, ld, m       !< basis size; leading dimension; pairs
   real(dp), intent(in) :: ci(0:3,mb)           !< gamma_i, grad gamma_i [1, 1/cm]
   real(dp), intent(in) :: dx(ld,3), hi, w(m), gw(ld,3)
   real(dp), intent(out) :: g(ld,3)
-  real(dp) :: xi(ld,3), c(ld,0:3)
-  integer :: k, a, b, t, d
-  do a = 1, 3
-   do k = 1, m
-    xi(k,a) = -dx(k,a)/hi
-   enddo
-  enddo
-  do d = 0, 3
-   c(1:m,d) = ci(d,1)
-  enddo
-  t = 1                    ! basis function t: 1, xi_a, then xi_a xi_b (a <= b), as basis
-  do a = 1, ndim
-   if (t == mb) exit
-   t = t + 1
-   do d = 0, 3
-    do k = 1, m
-     c(k,d) = c(k,d) + ci(d,t)*xi(k,a)
+  real(dp) :: xi(block,3), c(block,0:3)
+  integer :: k, a, b, t, d, k0, mc
+  do k0 = 0, m - 1, block
+   mc = min(block, m - k0)
+   do a = 1, 3
+    do k = 1, mc
+     xi(k,a) = -dx(k0+k,a)/hi
     enddo
    enddo
-  enddo
-  do a = 1, ndim
-   do b = a, ndim
+   do d = 0, 3
+    c(1:mc,d) = ci(d,1)
+   enddo
+   t = 1                   ! basis function t: 1, xi_a, then xi_a xi_b (a <= b), as basis
+   do a = 1, ndim
     if (t == mb) exit
     t = t + 1
     do d = 0, 3
-     do k = 1, m
-      c(k,d) = c(k,d) + ci(d,t)*(xi(k,a)*xi(k,b))
+     do k = 1, mc
+      c(k,d) = c(k,d) + ci(d,t)*xi(k,a)
      enddo
     enddo
    enddo
-  enddo
-  do a = 1, 3
-   do k = 1, m
-    g(k,a) = gw(k,a)*c(k,0) + w(k)*c(k,a)
+   do a = 1, ndim
+    do b = a, ndim
+     if (t == mb) exit
+     t = t + 1
+     do d = 0, 3
+      do k = 1, mc
+       c(k,d) = c(k,d) + ci(d,t)*(xi(k,a)*xi(k,b))
+      enddo
+     enddo
+    enddo
+   enddo
+   do a = 1, 3
+    do k = 1, mc
+     g(k0+k,a) = gw(k0+k,a)*c(k,0) + w(k0+k)*c(k,a)
+    enddo
    enddo
   enddo
  end subroutine mls_shape_gradients
@@ -233,8 +249,9 @@ contains
  !! Without rates the force pass forms L_i itself (pass2_*, fused mode).  Only the
  !! particles with flag = 1 are treated (the others keep what sph_kinematics gave them);
  !! summation density needs every particle flagged.  W_ij: the run's kernel (pair_kernel).
- !! One walk of i's list evaluates the kernel and sums A_i; the pairs that count are kept in
- !! a per-thread buffer (xi_j, W_ij, grad_i W_ij, j), which the stiffness guard and L_i read.
+ !! One walk of i's list packs the pairs that count into a per-thread buffer (support_pairs:
+ !! x_ij, W_ij, grad_i W_ij, j, the kernel in vectorised loops), which the sums of A_i
+ !! (moment_sums), the stiffness guard and L_i (mls_shape_gradients) read.
  subroutine mls_kinematics(kc, n, ndim, order, mb, ng, x, v, h, m, nstart, nlist, gl, flag, &
                            summation, rates, rho, drhodt, divv, curlv, nneigh, gradv, coef, used, &
                            rule, guard)
@@ -256,10 +273,10 @@ contains
   integer, intent(inout) :: used(n)           !< basis order used per particle
   type(pair_rule), intent(in) :: rule         !< pairs cut by damage or broken bonds
   logical, intent(in) :: guard                !< apply the stiffness guard (else the caller does)
-  real(dp) :: amat(max_basis,max_basis), damat(3,max_basis,max_basis), lv(3,3), gphi(3), dv(3), &
-              wsum, kappa, rowsum
-  real(dp), allocatable :: hot(:,:), pairs(:,:)
-  integer, allocatable :: jn(:)
+  real(dp) :: amat(max_basis,max_basis), damat(3,max_basis,max_basis), lv(3,3), dv(3), wsum, &
+              kappa, rowsum
+  real(dp), allocatable :: hot(:,:)
+  type(walk_pairs) :: wp
   integer :: i, k, b, nn, maxn
 
   kappa = kc%grad_norm
@@ -273,34 +290,33 @@ contains
   maxn = 0
   if (n > 0) maxn = int(maxval(nstart(2:n+1) - nstart(1:n)))
   !$omp parallel default(none) if(n >= min_parallel) &
-  !$omp private(i,k,b,nn,amat,damat,lv,gphi,dv,wsum,rowsum,pairs,jn) &
+  !$omp private(i,k,b,nn,amat,damat,lv,dv,wsum,rowsum,wp) &
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, kc, mb, n, ndim, ng, nneigh) &
   !$omp shared(m, nstart, nlist, order, rates, rho, summation, used, v, x, rule, kappa, maxn) &
   !$omp shared(guard)
-  allocate(pairs(7,maxn), jn(maxn))
+  allocate(wp%dx(maxn,3), wp%r2(maxn), wp%hij(maxn), wp%w(maxn), wp%gw(maxn,3), wp%g(maxn,3), &
+           wp%j(maxn))
   !$omp do schedule(dynamic, pair_chunk)
   do i = 1, n
    if (flag(i) /= 1) cycle
+   call support_pairs(kc, rule, i, x(:,i), h(i), hot, nstart, nlist, wp, nn)
    select case (mb)        ! the basis size as a constant where it is common: 1.13 times faster
    case (4)
-    call moment_walk(kc, rule, ndim, 4, i, x(:,i), h(i), m(i), hot, nstart, nlist, amat, damat, &
-                     wsum, nn, pairs, jn)
+    call moment_sums(kc, ndim, 4, h(i), m(i), hot, wp, nn, amat, damat, wsum)
    case (3)
-    call moment_walk(kc, rule, ndim, 3, i, x(:,i), h(i), m(i), hot, nstart, nlist, amat, damat, &
-                     wsum, nn, pairs, jn)
+    call moment_sums(kc, ndim, 3, h(i), m(i), hot, wp, nn, amat, damat, wsum)
    case default
-    call moment_walk(kc, rule, ndim, mb, i, x(:,i), h(i), m(i), hot, nstart, nlist, amat, &
-                     damat, wsum, nn, pairs, jn)
+    call moment_sums(kc, ndim, mb, h(i), m(i), hot, wp, nn, amat, damat, wsum)
    end select
    nneigh(i) = nn
    call mls_coefficients(ndim, order, mb, nn + 1, h(i), amat, damat, coef(:,:,i), used(i))
    ! Stiffness guard: a basis whose gradient operator is stiffer than stiffness_max times
    ! standard SPH's (an ill-conditioned fit, as in debris) gives way to the next lower order.
    do while (guard .and. used(i) >= 1)
+    call mls_shape_gradients(mb, ndim, coef(:,:,i), maxn, nn, wp%dx, h(i), wp%w, wp%gw, wp%g)
     rowsum = 0.0_dp
     do k = 1, nn
-     gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), pairs(1:3,k), pairs(4,k), pairs(5:7,k))
-     rowsum = rowsum + sqrt(gphi(1)*gphi(1) + gphi(2)*gphi(2) + gphi(3)*gphi(3))
+     rowsum = rowsum + sqrt(wp%g(k,1)*wp%g(k,1) + wp%g(k,2)*wp%g(k,2) + wp%g(k,3)*wp%g(k,3))
     enddo
     if (rowsum*h(i) <= stiffness_max(used(i))*kappa) exit
     call mls_coefficients(ndim, used(i) - 1, mb, nn + 1, h(i), amat, damat, coef(:,:,i), &
@@ -309,44 +325,91 @@ contains
    if (summation) rho(i) = wsum
    if (.not. rates) cycle
    ! Velocity gradient with the MLS shape-function gradients.
+   call mls_shape_gradients(mb, ndim, coef(:,:,i), maxn, nn, wp%dx, h(i), wp%w, wp%gw, wp%g)
    lv = 0.0_dp
    do k = 1, nn
-    gphi = mls_shape_gradient(mb, ndim, coef(:,:,i), pairs(1:3,k), pairs(4,k), pairs(5:7,k))
-    dv = hot(4:6,jn(k)) - v(:,i)
+    dv = hot(4:6,wp%j(k)) - v(:,i)
     do b = 1, 3
-     lv(:,b) = lv(:,b) + dv*gphi(b)
+     lv(:,b) = lv(:,b) + dv*wp%g(k,b)
     enddo
    enddo
    call velocity_rates(-lv, 1.0_dp, rho(i), divv(i), drhodt(i), curlv(i))
    if (ng == n) gradv(:,:,i) = lv
   enddo
   !$omp end do
-  deallocate(pairs, jn)
+  deallocate(wp%dx, wp%r2, wp%hij, wp%w, wp%gw, wp%g, wp%j)
   !$omp end parallel
  end subroutine mls_kinematics
 
- !> A_i = sum_j W_ij p_j p_j^T (eq. 27, the self term W(0) e_1 e_1^T included), grad_i A_i and the
- !! density sum m_i W(0) + sum_j m_j W_ij [g/cm^3] of particle i over the nn neighbours that count;
- !! their xi_j, W_ij, grad_i W_ij go to pairs(1:3, 4, 5:7, k) and j to jn(k), k = 1 .. nn.
- !! The linear basis (in 1D, 2D and 3D) is summed by linear_moments, unrolled: 1.2 times faster
- !! than the general loops, with the same operations in the same order.
- subroutine moment_walk(kc, rule, ndim, mb, i, xpos, hi, mi, hot, nstart, nlist, amat, damat, &
-                        wsum, nn, pairs, jn)
+ !> The pairs of particle i that enter its MLS sums (inside the support, not cut by damage or
+ !! contact; the coincident ones included), k = 1 .. nn in list order, into wp: x_ij [cm],
+ !! r_ij^2, h_ij (then 1/r_ij, q_ij), j, then W_ij [cm^-d] and grad_i W_ij [cm^-(d+1)] as
+ !! pair_kernel's pair_w_gradient forms them, in loops over the pairs that the compiler
+ !! vectorises.
+ subroutine support_pairs(kc, rule, i, xpos, hi, hot, nstart, nlist, wp, nn)
   type(pair_kernel_t), intent(in) :: kc
   type(pair_rule), intent(in) :: rule
-  integer, intent(in) :: ndim, mb, i
-  real(dp), intent(in) :: xpos(3), hi, mi     !< x_i [cm], h_i [cm], m_i [g]
-  real(dp), intent(in) :: hot(:,:)            !< neighbours' rows x, v, h, m (mls_kinematics)
+  integer, intent(in) :: i
+  real(dp), intent(in) :: xpos(3), hi                 !< x_i [cm], h_i [cm]
+  real(dp), intent(in) :: hot(:,:)                    !< neighbours' rows x, v, h, m
   integer(i8), intent(in) :: nstart(*)
   integer, intent(in) :: nlist(*)
-  real(dp), intent(out) :: amat(max_basis,max_basis), damat(3,max_basis,max_basis), wsum
+  type(walk_pairs), intent(inout) :: wp
   integer, intent(out) :: nn
-  real(dp), intent(inout) :: pairs(:,:)
-  integer, intent(inout) :: jn(:)
-  real(dp) :: dx(3), xi(3), p(max_basis), w, gw(3), w0, am(10), dam(3,10)   ! (linear_moments)
+  real(dp) :: dx(3), hinv, rinv, hd
   integer(i8) :: k
-  integer :: j, a, b, t
-  logical :: counts, linear
+  integer :: j, c, l
+  logical :: counts
+
+  nn = 0
+  do k = nstart(i), nstart(i+1) - 1           ! packed in place, without a branch
+   j = nlist(k)
+   l = nn + 1
+   call pair_separation(xpos, hot(1:3,j), hi, hot(7,j), dx, wp%r2(l), wp%hij(l))
+   wp%dx(l,1) = dx(1)
+   wp%dx(l,2) = dx(2)
+   wp%dx(l,3) = dx(3)
+   wp%j(l) = j
+   counts = pair_inside(kc, wp%r2(l), wp%hij(l))
+   if (rule%active .and. counts) counts = .not. pair_cut(rule, i, j, huge(1.0_dp))
+   nn = nn + merge(1, 0, counts)
+  enddo
+  do l = 1, nn
+   hinv = 1.0_dp/wp%hij(l)
+   rinv = merge(1.0_dp/sqrt(merge(wp%r2(l), 1.0_dp, wp%r2(l) > 0.0_dp)), 0.0_dp, wp%r2(l) > 0.0_dp)
+   hd = kc%sigma*h_power(hinv, kc%ndim)
+   wp%hij(l) = wp%r2(l)*rinv*hinv                       ! q (h_ij is not needed again)
+   wp%r2(l) = rinv                                      ! 1/r (nor r^2)
+   wp%g(l,1) = hd
+   wp%g(l,2) = hd*hinv
+  enddo
+  call shape_values(kc, nn, wp%hij(1:nn), .true., wp%g(1:nn,3))
+  call shape_values(kc, nn, wp%hij(1:nn), .false., wp%w(1:nn))
+  do l = 1, nn
+   wp%w(l) = wp%g(l,1)*wp%w(l)
+  enddo
+  do c = 1, 3
+   do l = 1, nn
+    wp%gw(l,c) = wp%dx(l,c)*(wp%g(l,2)*wp%g(l,3)*wp%r2(l))
+   enddo
+  enddo
+ end subroutine support_pairs
+
+ !> A_i = sum_j W_ij p_j p_j^T (eq. 27, the self term W(0) e_1 e_1^T included), grad_i A_i and the
+ !! density sum m_i W(0) + sum_j m_j W_ij [g/cm^3] of particle i over its nn pairs in wp
+ !! (support_pairs), in list order.  The linear basis (in 1D, 2D and 3D) is summed by
+ !! linear_moments, unrolled: 1.2 times faster than the general loops, with the same
+ !! operations in the same order.
+ subroutine moment_sums(kc, ndim, mb, hi, mi, hot, wp, nn, amat, damat, wsum)
+  type(pair_kernel_t), intent(in) :: kc
+  integer, intent(in) :: ndim, mb, nn
+  real(dp), intent(in) :: hi, mi             !< h_i [cm], m_i [g]
+  real(dp), intent(in) :: hot(:,:)            !< neighbours' rows x, v, h, m (mls_kinematics)
+  type(walk_pairs), intent(in) :: wp
+  real(dp), intent(out) :: amat(max_basis,max_basis), damat(3,max_basis,max_basis), wsum
+  real(dp) :: xi(3), p(max_basis), w, gw(3), w0, am(10), dam(3,10)   ! (linear_moments)
+  integer :: l, a, b, t
+  logical :: linear
 
   linear = mb == 1 + ndim
   w0 = self_w(kc, hi)
@@ -354,21 +417,14 @@ contains
   damat(:,1:mb,1:mb) = 0.0_dp
   amat(1,1) = w0
   wsum = mi*w0
-  nn = 0
   am = 0.0_dp
   am(1) = w0
   dam = 0.0_dp
-  do k = nstart(i), nstart(i+1) - 1
-   j = nlist(k)
-   call mls_pair(kc, rule, i, j, xpos, hot(1:3,j), hi, hot(7,j), dx, w, gw, counts)
-   if (.not. counts) cycle
-   nn = nn + 1
-   wsum = wsum + hot(8,j)*w
-   xi = -dx/hi
-   pairs(1:3,nn) = xi
-   pairs(4,nn) = w
-   pairs(5:7,nn) = gw
-   jn(nn) = j
+  do l = 1, nn
+   w = wp%w(l)
+   gw = wp%gw(l,:)
+   wsum = wsum + hot(8,wp%j(l))*w
+   xi = -wp%dx(l,:)/hi
    if (linear) then
     call linear_moments(w, gw, xi, am, dam)
     cycle
@@ -397,7 +453,7 @@ contains
     damat(:,a,b) = damat(:,b,a)
    enddo
   enddo
- end subroutine moment_walk
+ end subroutine moment_sums
 
  !> One pair's terms W_ij p_a p_b of A_i and grad_i W_ij p_a p_b of grad A_i, a <= b, for the linear
  !! basis p = (1, xi) of 3D (xi_j [1], W_ij [cm^-d], grad_i W_ij [cm^-(d+1)]), added to the packed
@@ -440,24 +496,6 @@ contains
   dam(:,9) = dam(:,9) + gw*q(9)
   dam(:,10) = dam(:,10) + gw*q(10)
  end subroutine linear_moments
-
- !> Whether neighbour j enters particle i's MLS sums (inside the support, not cut by damage or
- !! contact): counts, with dx = x_i - x_j [cm], W_ij [cm^-d] and grad_i W_ij [cm^-(d+1)].
- pure subroutine mls_pair(kc, rule, i, j, xi, xj, hi, hj, dx, w, gw, counts)
-  type(pair_kernel_t), intent(in) :: kc
-  type(pair_rule), intent(in) :: rule
-  integer, intent(in) :: i, j
-  real(dp), intent(in) :: xi(3), xj(3), hi, hj
-  real(dp), intent(out) :: dx(3), w, gw(3)
-  logical, intent(out) :: counts
-  real(dp) :: r2, hij
-  call pair_separation(xi, xj, hi, hj, dx, r2, hij)
-  w = 0.0_dp
-  gw = 0.0_dp
-  counts = pair_inside(kc, r2, hij)
-  if (counts .and. rule%active) counts = .not. pair_cut(rule, i, j, huge(1.0_dp))
-  if (counts) call pair_w_gradient(kc, dx, r2, hij, w, gw)
- end subroutine mls_pair
 
  !> Separation dx = x_i - x_j, its square r2 and h_ij = (h_i + h_j)/2 of a pair.
  pure subroutine pair_separation(xi, xj, hi, hj, dx, r2, hij)
