@@ -23,6 +23,8 @@ Usage: python bench/bench_methods.py > docs/methods.md.tail  (see docs/methods.m
 thread, CPU time, rounds of the methods alternated and the best of each kept):
 * linear and quadratic MLS / SPH per step, with the cubic at h = 1.5 dx and with the quintic
   at its default h = 1.1 dx;
+* the same on bench/problems.py's 2D rings (PySPH's solid_mech.rings at dx = 0.5 mm, h = 1.5
+  dx, ~17,600 particles, artificial stress in every method);
 * MLS's cost per particle-step at two sizes (linear growth);
 * 2 threads / 1 thread in wall-clock time (the machine's load printed with it);
 * peak resident memory per particle while stepping the block with artificial stress (a
@@ -35,6 +37,7 @@ from __future__ import annotations
 import os
 import sys
 import time
+import warnings
 from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -123,23 +126,40 @@ def step_cost(side, method, kernel, h_over_dx, steps=10, threads=1):
     return r["cpu"] / r["steps"], r["wall"] / r["steps"], float(sim.state.nneigh.mean())
 
 
+def rings_step_cost(method, steps=10):
+    """CPU seconds per step of bench/problems.py's 2D rings after one warm-up step; neighbours."""
+    with warnings.catch_warnings():       # the rubber's yield above its shear modulus (PySPH's)
+        warnings.simplefilter("ignore")
+        sim = P.start(P.rings(0.05) + f"method {method}\n", "rings.deck")
+    P.time_steps(sim, 1, 1)
+    r = P.time_steps(sim, steps, 1)
+    return r["cpu"] / r["steps"], float(sim.state.nneigh.mean())
+
+
+def ratio_row(label: str, cost, rounds: int) -> None:
+    """One row of the --speed table: the best of `rounds` alternating rounds of cost(method)."""
+    best = {}
+    for _ in range(rounds):
+        for method in ("sph", "mls", "mls  order = 2"):
+            cpu, nn = cost(method)
+            best[method] = min(best.get(method, np.inf), cpu)
+    sph, lin, quad = (1e3 * best[k] for k in ("sph", "mls", "mls  order = 2"))
+    print(f"| {label} | {nn:.1f} | {sph:.1f} | {lin:.1f} | {lin / sph:.2f} | {quad:.1f} | "
+          f"{quad / sph:.2f} |")
+    sys.stdout.flush()
+
+
 def speed(rounds: int = 3):
     """MLS cost against SPH, its growth with n, 2 threads, and memory per particle."""
     print(f"load {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; one thread, CPU time, "
           f"best of {rounds} alternating rounds")
-    print("| kernel, h/dx | neighbours (30^3 mean) | SPH ms/step | linear MLS | / SPH "
+    print("| problem, kernel, h/dx | neighbours (mean) | SPH ms/step | linear MLS | / SPH "
           "| quadratic MLS | / SPH |"
           "\n| --- | --- | --- | --- | --- | --- | --- |")
     for kernel, hx in (("cubic", 1.5), ("quintic", 1.1)):
-        best = {}
-        for _ in range(rounds):
-            for method in ("sph", "mls", "mls  order = 2"):
-                cpu, _, nn = step_cost(30, method, kernel, hx)
-                best[method] = min(best.get(method, np.inf), cpu)
-        sph, lin, quad = (1e3 * best[k] for k in ("sph", "mls", "mls  order = 2"))
-        print(f"| {kernel}, {hx} | {nn:.1f} | {sph:.1f} | {lin:.1f} | "
-              f"{lin / sph:.2f} | {quad:.1f} | {quad / sph:.2f} |")
-        sys.stdout.flush()
+        ratio_row(f"3D block 30^3, {kernel}, {hx}",
+                  lambda method, k=kernel, x=hx: step_cost(30, method, k, x)[::2], rounds)
+    ratio_row("2D rings, cubic, 1.5", rings_step_cost, rounds)
     small, large = (min(step_cost(side, "mls", "cubic", 1.5, steps=5)[0] for _ in range(2))
                     / side**3 for side in (20, 40))
     print(f"linear MLS, cubic: {1e6 * small:.2f} us per particle-step at 20^3, "
