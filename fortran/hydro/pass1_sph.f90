@@ -42,7 +42,7 @@ module sph_kinematics
  use damage_pairs, only: pair_rule, pair_cut
  implicit none
  private
- public :: kinematics, velocity_rates
+ public :: kinematics, velocity_rates, pack_kinematics, kinematics_block
  ! Rows of the pass's neighbour data: position, velocity, h, mass (summation) or volume
  ! (continuity), and 1/rho on entry (when the gradient needs other volumes than the sum).
  integer, parameter :: k_x = 1, k_v = 4, k_h = 7, k_mv = 8, k_rinv = 9
