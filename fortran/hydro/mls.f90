@@ -41,12 +41,11 @@
 !! particles that fail it and their neighbours.
 module sph_mls
  use sph_kinds, only: dp, i8, min_parallel, pair_chunk
- use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w, shape_values
- use kernel_cubic, only: h_power
+ use pair_kernel, only: pair_kernel_t, pair_h, pair_inside, pair_w_gradient, self_w
  use pair_blocks, only: block
- use sph_kinematics, only: velocity_rates
+ use sph_kinematics, only: velocity_rates, pack_kinematics, kinematics_block
  use bnd_ghosts, only: ghost_list, ghost_columns
- use damage_pairs, only: pair_rule, pair_cut
+ use damage_pairs, only: pair_rule
  implicit none
  private
  public :: basis_size, mls_kinematics, mls_shape_gradient, mls_shape_gradients, mls_shape_sums, &
@@ -64,7 +63,6 @@ module sph_mls
  !> A particle's pairs inside the support, as pass 1 keeps them for its sums (support_pairs).
  type :: walk_pairs
   real(dp), allocatable :: dx(:,:)      !< x_ij [cm] (pair, 3)
-  real(dp), allocatable :: r2(:), hij(:) !< r_ij^2 [cm^2], h_ij [cm] (then 1/r_ij [1/cm], q_ij)
   real(dp), allocatable :: w(:)         !< W_ij [cm^-d]
   real(dp), allocatable :: gw(:,:)      !< grad_i W_ij [cm^-(d+1)] (pair, 3)
   real(dp), allocatable :: g(:,:)       !< scratch: grad phi_j(x_i) [1/cm] (pair, 3)
@@ -250,7 +248,7 @@ contains
  !! particles with flag = 1 are treated (the others keep what sph_kinematics gave them);
  !! summation density needs every particle flagged.  W_ij: the run's kernel (pair_kernel).
  !! One walk of i's list packs the pairs that count into a per-thread buffer (support_pairs:
- !! x_ij, W_ij, grad_i W_ij, j, the kernel in vectorised loops), which the sums of A_i
+ !! x_ij, W_ij, grad_i W_ij, j, by SPH pass 1's packing), which the sums of A_i
  !! (moment_sums), the stiffness guard and L_i (mls_shape_gradients) read.
  subroutine mls_kinematics(kc, n, ndim, order, mb, ng, x, v, h, m, nstart, nlist, gl, flag, &
                            summation, rates, rho, drhodt, divv, curlv, nneigh, gradv, coef, used, &
@@ -294,12 +292,11 @@ contains
   !$omp shared(coef, curlv, divv, drhodt, flag, gradv, h, hot, kc, mb, n, ndim, ng, nneigh) &
   !$omp shared(m, nstart, nlist, order, rates, rho, summation, used, v, x, rule, kappa, maxn) &
   !$omp shared(guard)
-  allocate(wp%dx(maxn,3), wp%r2(maxn), wp%hij(maxn), wp%w(maxn), wp%gw(maxn,3), wp%g(maxn,3), &
-           wp%j(maxn))
+  allocate(wp%dx(maxn,3), wp%w(maxn), wp%gw(maxn,3), wp%g(maxn,3), wp%j(maxn))
   !$omp do schedule(dynamic, pair_chunk)
   do i = 1, n
    if (flag(i) /= 1) cycle
-   call support_pairs(kc, rule, i, x(:,i), h(i), hot, nstart, nlist, wp, nn)
+   call support_pairs(kc, rule, i, hot, nstart, nlist, wp, nn)
    select case (mb)        ! the basis size as a constant where it is common: 1.13 times faster
    case (4)
     call moment_sums(kc, ndim, 4, h(i), m(i), hot, wp, nn, amat, damat, wsum)
@@ -337,61 +334,36 @@ contains
    if (ng == n) gradv(:,:,i) = lv
   enddo
   !$omp end do
-  deallocate(wp%dx, wp%r2, wp%hij, wp%w, wp%gw, wp%g, wp%j)
+  deallocate(wp%dx, wp%w, wp%gw, wp%g, wp%j)
   !$omp end parallel
  end subroutine mls_kinematics
 
  !> The pairs of particle i that enter its MLS sums (inside the support, not cut by damage or
  !! contact; the coincident ones included), k = 1 .. nn in list order, into wp: x_ij [cm],
- !! r_ij^2, h_ij (then 1/r_ij, q_ij), j, then W_ij [cm^-d] and grad_i W_ij [cm^-(d+1)] as
- !! pair_kernel's pair_w_gradient forms them, in loops over the pairs that the compiler
- !! vectorises.
- subroutine support_pairs(kc, rule, i, xpos, hi, hot, nstart, nlist, wp, nn)
+ !! W_ij [cm^-d], grad_i W_ij [cm^-(d+1)] and j, block by block as pass 1 of SPH packs them
+ !! (sph_kinematics' pack_kinematics: the kernel in vectorised loops).
+ subroutine support_pairs(kc, rule, i, hot, nstart, nlist, wp, nn)
   type(pair_kernel_t), intent(in) :: kc
   type(pair_rule), intent(in) :: rule
   integer, intent(in) :: i
-  real(dp), intent(in) :: xpos(3), hi                 !< x_i [cm], h_i [cm]
-  real(dp), intent(in) :: hot(:,:)                    !< neighbours' rows x, v, h, m
+  real(dp), intent(in) :: hot(:,:)                    !< rows x, v, h, m (mls_kinematics)
   integer(i8), intent(in) :: nstart(*)
   integer, intent(in) :: nlist(*)
   type(walk_pairs), intent(inout) :: wp
   integer, intent(out) :: nn
-  real(dp) :: dx(3), hinv, rinv, hd
-  integer(i8) :: k
-  integer :: j, c, l
-  logical :: counts
+  type(kinematics_block) :: pb
+  integer(i8) :: kb
+  integer :: m
 
   nn = 0
-  do k = nstart(i), nstart(i+1) - 1           ! packed in place, without a branch
-   j = nlist(k)
-   l = nn + 1
-   call pair_separation(xpos, hot(1:3,j), hi, hot(7,j), dx, wp%r2(l), wp%hij(l))
-   wp%dx(l,1) = dx(1)
-   wp%dx(l,2) = dx(2)
-   wp%dx(l,3) = dx(3)
-   wp%j(l) = j
-   counts = pair_inside(kc, wp%r2(l), wp%hij(l))
-   if (rule%active .and. counts) counts = .not. pair_cut(rule, i, j, huge(1.0_dp))
-   nn = nn + merge(1, 0, counts)
-  enddo
-  do l = 1, nn
-   hinv = 1.0_dp/wp%hij(l)
-   rinv = merge(1.0_dp/sqrt(merge(wp%r2(l), 1.0_dp, wp%r2(l) > 0.0_dp)), 0.0_dp, wp%r2(l) > 0.0_dp)
-   hd = kc%sigma*h_power(hinv, kc%ndim)
-   wp%hij(l) = wp%r2(l)*rinv*hinv                       ! q (h_ij is not needed again)
-   wp%r2(l) = rinv                                      ! 1/r (nor r^2)
-   wp%g(l,1) = hd
-   wp%g(l,2) = hd*hinv
-  enddo
-  call shape_values(kc, nn, wp%hij(1:nn), .true., wp%g(1:nn,3))
-  call shape_values(kc, nn, wp%hij(1:nn), .false., wp%w(1:nn))
-  do l = 1, nn
-   wp%w(l) = wp%g(l,1)*wp%w(l)
-  enddo
-  do c = 1, 3
-   do l = 1, nn
-    wp%gw(l,c) = wp%dx(l,c)*(wp%g(l,2)*wp%g(l,3)*wp%r2(l))
-   enddo
+  do kb = nstart(i), nstart(i+1) - 1, block
+   call pack_kinematics(kc, rule, i, kb, min(kb + block - 1, nstart(i+1) - 1), nlist, hot, pb)
+   m = pb%m
+   wp%dx(nn+1:nn+m,:) = pb%dx(1:m,:)
+   wp%w(nn+1:nn+m) = pb%w(1:m)
+   wp%gw(nn+1:nn+m,:) = pb%gw(1:m,:)
+   wp%j(nn+1:nn+m) = pb%j(1:m)
+   nn = nn + m
   enddo
  end subroutine support_pairs
 
