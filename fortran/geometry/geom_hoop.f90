@@ -56,13 +56,19 @@
 !! In the hoop stresses 1/r is 1/max(r, dr/2), exact on the lattice (whose first row lies at
 !! dr/2).  The hoop vote keeps every particle's weight from changing by more than cfl of itself
 !! in one step, dt <= 1 / |nu v_r / r|.
+!! Balsara's switch and the rate of h (smoothing = rate) take the divergence of the flow, the
+!! plane one plus nu v_r / r (hoop_divergence): next to the axis a mushrooming solid stretches
+!! radially at a nearly constant density, where the plane divergence is -nu v_r / r; on it h
+!! shrank with the areal density and the first rows lost their radial neighbours (the RZ
+!! Taylor bar broke up at the axis), and the switch kept the viscosity on.
 module geom_hoop
  use sph_kinds, only: dp, pi, min_parallel
  use sph_codes, only: geometry_cartesian, geometry_cylindrical, geometry_spherical
  implicit none
  private
 
- public :: weighted_masses, areal_mass, hoop_terms, hoop_timestep, weigh_pair, pair_hoop_force
+ public :: weighted_masses, areal_mass, hoop_terms, hoop_timestep, weigh_pair, pair_hoop_force, &
+           hoop_divergence
 
 contains
 
@@ -237,6 +243,23 @@ contains
   enddo
   !$omp end parallel do
  end subroutine hoop_terms
+
+ !> The hoop part nu v_r / r (hoop_rate) of the divergence [1/us] of n particles at x [cm]
+ !! moving at v [cm/us] added to divv [1/us]: the plane divergence of the pair sums becomes the
+ !! divergence of the flow, which Balsara's switch needs before the hoop terms are added.
+ subroutine hoop_divergence(geometry, ndim, eta, n, x, v, h, divv)
+  integer, intent(in) :: geometry, ndim, n
+  real(dp), intent(in) :: eta, x(3,n), v(3,n), h(n)   !< h / dx, positions, velocities, h
+  real(dp), intent(inout) :: divv(n)
+  integer :: i, nu
+  nu = merge(2, 1, geometry == geometry_spherical)
+  !$omp parallel do default(none) schedule(static) if(n >= min_parallel) &
+  !$omp shared(geometry, ndim, eta, nu, n, x, v, h, divv)
+  do i = 1, n
+   divv(i) = divv(i) + nu*hoop_rate(geometry, ndim, eta, x(:,i), v(:,i), h(i))
+  enddo
+  !$omp end parallel do
+ end subroutine hoop_divergence
 
  !> The hoop vote [us]: the smallest 1 / |nu v_r / r| (hoop_rate) of n particles.
  real(dp) function hoop_timestep(geometry, ndim, eta, n, x, v, h) result(dt)
