@@ -163,7 +163,7 @@ contains
   mumax = 0.0_dp
   gv = 0.0_dp
   nn = 0
-  rr = 1.0_dp
+  rr = 1.0_dp                   ! the artificial stress without density ratios (art_pair_terms)
   do kb = k1, k2, block
    call pack_pairs(cache, visc, rule, opt%ndim, i, kb, min(kb + block - 1, k2), nlist, pb, nn, &
                    coincident=.true.)
@@ -193,7 +193,7 @@ contains
      fs(k,:) = (cache%hot(c_vol,j)*cache%hot(c_p,j))*g2(k,:)
     enddo
    endif
-   if (opt%art) call art_block_terms(cache, i, pb, rr, opt%nexp, fij, da_art, de_art)
+   if (opt%art) call art_block_terms(cache, i, pb, rr, rr, opt%nexp, fij, da_art, de_art)
    ! the sums, in list order
    do k = 1, m
     j = pb%j(k)
