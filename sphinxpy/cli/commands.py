@@ -181,6 +181,8 @@ def cmd_restart(args) -> int:
         raise UsageError(str(exc)) from None
     if note:
         print(f"sphinxpy: warning: {note}", file=sys.stderr)
+    for notice in data.notes:
+        print(f"sphinxpy: notice: {notice}", file=sys.stderr)
     src = data.path
     overrides = list(args.set) + ([f"time.stop={args.stop!r} us"] if args.stop is not None else [])
     deck = parse_deck_text(data.deck_text, filename=data.deck_path or str(src),

@@ -170,6 +170,11 @@ def restore(sim, data: RestartData) -> None:
             raise RestartError(f"restart file '{data.path}': array '{key}' has shape "
                                f"{a.shape} {a.dtype}, expected {target.shape} {target.dtype}")
         target[...] = a
+    if data.recomputed:         # fields the file predates, from the set-up of the same deck
+        rows = np.searchsorted(sim.state.id, st.id, sorter=np.argsort(sim.state.id))
+        rows = np.argsort(sim.state.id)[rows]
+        for key in data.recomputed:
+            getattr(st, key)[...] = getattr(sim.state, key)[rows]
     st.t, st.dt, st.step = float(data.time), float(data.dt), int(data.step)
     # Pressure and sound speed for output before the first step (pure EOS
     # calls; the step recomputes them).  divv, curlv, vsig, nneigh stay 0

@@ -79,23 +79,39 @@ def read_packages(f, version: int, name: str) -> frozenset:
     return packages
 
 
-def check_arrays(arrays: dict, packages: frozenset, n: int, f, name: str) -> None:
-    """Every kept array of the packages is present with its shape and type, and no other."""
+def check_arrays(arrays: dict, packages: frozenset, n: int, f, name: str,
+                 version: int) -> tuple[str, ...]:
+    """Every kept array of the packages is present with its shape and type, and no other.
+
+    Returns the kept arrays the file lacks that the deck determines (``Field.from_deck``),
+    for :func:`~sphinxpy.io.restart.restore` to recompute.  Any other missing array is an
+    older format's (a :class:`RestartError` naming both versions) or damage."""
     expected = ParticleState(0, packages).layout
     kept = {}
     for p, fd in expected.fields(include_inactive=False):
         if isinstance(fd, Ragged):
-            kept[fd.start] = ((n + 1,), np.dtype(np.int64), fd.description)
-            kept[fd.name] = (None, np.dtype(fd.dtype), fd.description)
+            kept[fd.start] = ((n + 1,), np.dtype(np.int64), fd.description, False)
+            kept[fd.name] = (None, np.dtype(fd.dtype), fd.description, False)
         elif fd.kept:
-            kept[fd.name] = (fd.shape(n), np.dtype(fd.dtype), fd.description)
+            kept[fd.name] = (fd.shape(n), np.dtype(fd.dtype), fd.description, fd.from_deck)
     for key in arrays:
         if key not in kept:
             raise RestartError(f"{name} holds particle array '{key}' that this sphinxpy "
                                f"{__version__} does not know; use the sphinxpy version "
                                f"that wrote it ({text(f.attrs.get('code_version'))})")
-    for key, (shape, dtype, description) in kept.items():
+    recomputed = []
+    for key, (shape, dtype, description, from_deck) in kept.items():
         if key not in arrays:
+            if from_deck:
+                recomputed.append(key)
+                continue
+            if version < FORMAT_VERSION:
+                raise RestartError(
+                    f"{name} was written by an older sphinxpy (format {version}), this "
+                    f"version reads {FORMAT_VERSION}: it lacks particle array '{key}' "
+                    f"({description}); continue it with sphinxpy "
+                    f"{text(f.attrs.get('code_version')) or '(the one that wrote it)'}, or "
+                    "start the run again")
             raise RestartDamaged(f"{name} lacks particle array '/particles/{key}' "
                                  f"({description}); the file is damaged")
         a = arrays[key]
@@ -105,3 +121,4 @@ def check_arrays(arrays: dict, packages: frozenset, n: int, f, name: str) -> Non
         if a.dtype != dtype:
             raise RestartDamaged(f"{name}: particle array '{key}' has type {a.dtype}, "
                                  f"expected {dtype}; the file is damaged")
+    return tuple(recomputed)

@@ -49,6 +49,8 @@ class RestartData:
     limiter: str = "none"
     created: str = ""
     n_frozen: int = 0                   # the last n_frozen particles are frozen leavers
+    recomputed: tuple = ()              # fields the file lacks that restore takes from the deck
+    notes: list = field(default_factory=list)   # one-line notices for the user
 
     @property
     def n_particles(self) -> int:

@@ -176,7 +176,7 @@ def _read_open(f, path: Path, name: str) -> RestartData:
     arrays = {key: f["particles"][key][()] for key in f["particles"]}
     if version == 1:                       # no ids then: deck order, as the set-up assigns
         arrays["id"] = np.arange(n, dtype=np.int64)
-    check_arrays(arrays, packages, n, f, name)
+    recomputed = check_arrays(arrays, packages, n, f, name, version)
     materials = _read_materials(f["materials"], version, name)
 
     reference = {k: _scalar(v) for k, v in f["diagnostics/reference"].attrs.items()
@@ -193,7 +193,9 @@ def _read_open(f, path: Path, name: str) -> RestartData:
         path=path, packages=packages,
         limiter=text(f.attrs.get("limiter")) or "none",
         created=text(f.attrs.get("created")) or "",
-        n_frozen=int(f.attrs.get("n_frozen", 0)))
+        n_frozen=int(f.attrs.get("n_frozen", 0)), recomputed=recomputed,
+        notes=[f"{name} was written before particle array(s) {', '.join(recomputed)} "
+               "existed; recomputed from the deck"] if recomputed else [])
     integrity.check_values(data, name, RestartDamaged)
     if version >= SEALED_VERSION:
         read = {f"particles/{key}": a for key, a in arrays.items()}

@@ -188,7 +188,8 @@ PACKAGE = Package(
     sections=(CONTACT,),
     fields=(
         Field("contact_group", 1, "i4", description="contact group of the particle's body "
-              "(0: bodies no per-pair statement names)", role="constant"),
+              "(0: bodies no per-pair statement names)", role="constant",
+              from_deck=True),
         Field("contact_size", dimension="length", description="contact size s_i: (m/rho)^(1/d) "
               "at set-up, at most the distance to the nearest particle of a body in contact",
               role="constant"),

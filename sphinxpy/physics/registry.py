@@ -66,6 +66,9 @@ class Field:
         the plastic correction of the deviatoric stress).
     check : str
         One of :data:`CHECKS`, the core's check of the field after every step.
+    from_deck : bool
+        A constant the set-up computes from the deck and the particle's body alone: a
+        restart file without it (written before the field existed) gets it recomputed.
     """
 
     name: str
@@ -79,6 +82,7 @@ class Field:
     rate_of: str | None = None
     integrated_if: str | None = None
     check: str = "none"
+    from_deck: bool = False
 
     def __post_init__(self):
         assert self.role in ROLES and self.transform in TRANSFORMS and self.check in CHECKS
