@@ -6,7 +6,7 @@ restart of it) began [s], mass [g], momentum [g cm/us], kinetic, internal, packa
 the gravitational potential energy that a package declares as ``extra_energy``) and total
 energy [g cm^2/us^2], the relative drift of the total energy since t = 0 (the energy of
 removed and frozen particles counted in), the watchdog's latest warning (empty while the run
-is well; sphinxpy/run/watchdog.py), the mass [g] and energy [g cm^2/us^2] removed so far with
+is well; sphinxpy/run/watchdog.py; a failed run's last row: ``stopped:`` and its diagnostic), the mass [g] and energy [g cm^2/us^2] removed so far with
 particles that left the domain (deck ``domain leave = remove``) and the same of the particles
 frozen where they left it (``leave = freeze``), then the kinetic
 and internal energy of each material [g cm^2/us^2] (``kinetic_<label>``,
@@ -98,15 +98,18 @@ def history_values(sim) -> dict[str, np.ndarray]:
             "internal": np.bincount(st.mat, st.m * st.e, minlength=nmat)}
 
 
-def history_row(sim, t: float, values: dict, step: int, wall: float) -> list:
+def history_row(sim, t: float, values: dict, step: int, wall: float,
+                note: str | None = None) -> list:
     """One history.csv line: time t [us], the interpolated ``values`` of
-    :func:`history_values`, the step count and the wall-clock time [s]."""
+    :func:`history_values`, the step count, the wall-clock time [s] and ``note`` in the
+    watchdog column (default: the watchdog's latest warning)."""
     st = sim.state
     sums = dict(zip(_SUMS + _REMOVED, values["sums"]))
     ref = sim.reference["total"]
     kept = sums["total"] + sums["removed_energy"] + sums["frozen_energy"]
     drift = (kept - ref) / abs(ref) if ref else kept
-    note = sim.watchdog.note if getattr(sim, "watchdog", None) is not None else ""
+    if note is None:
+        note = sim.watchdog.note if getattr(sim, "watchdog", None) is not None else ""
     per_material = [f"{v:.15g}" for pair in zip(values["kinetic"], values["internal"])
                     for v in pair]
     return ([f"{t:.15g}", step, f"{st.dt:.6g}", sim.limiter, st.n, f"{wall:.3f}"]

@@ -177,6 +177,16 @@ class Records:
         """Write the rows due at the current state (the start of a run)."""
         self.record([None] * len(self.series), sim)
 
+    def record_failure(self, sim, diagnostic: str) -> None:
+        """A last history row of the state a failed run stopped at, its watchdog column
+        ``stopped: <the diagnostic's first line>``."""
+        history = self.series[0]
+        row = history_row(sim, sim.state.t, history_values(sim), sim.state.step,
+                          wallclock.perf_counter() - self.wall0,
+                          note="stopped: " + diagnostic.splitlines()[0])
+        with self.folder.writing(history.series.path):
+            history.series.write([row])
+
     def close(self) -> None:
         for s in self.series:
             s.series.close()

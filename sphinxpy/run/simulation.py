@@ -319,7 +319,7 @@ class Simulation:
             raise
         except RunFailure as failure:
             outcome = "failed"
-            self._write_failure(folder, failure)
+            self._write_failure(folder, failure, records)
             raise
         except OutputError as exc:
             outcome = "stopped: a file could not be written"
@@ -350,11 +350,13 @@ class Simulation:
         return LivePicture(folder, out["picture_every"], out["picture_field"],
                            window=out["picture_window"])
 
-    def _write_failure(self, folder, failure) -> None:
-        """The diagnostic and the bad state (VTK, and a checkpoint unless the first
-        derivatives failed) of a failed run."""
+    def _write_failure(self, folder, failure, records) -> None:
+        """The diagnostic (failure.txt and a last history row) and the bad state (VTK, and a
+        checkpoint unless the first derivatives failed) of a failed run."""
         from sphinxpy.io import restart
         try:
+            if self.reference is not None:
+                records.record_failure(self, str(failure))
             folder.record("failure.txt")
             with folder.writing(folder.path / "failure.txt"):
                 (folder.path / "failure.txt").write_text(str(failure) + "\n")
