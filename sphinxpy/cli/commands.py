@@ -36,9 +36,9 @@ class UsageError(SphinxError):
 
 def _load_deck(path: str, overrides=()):
     from sphinxpy.deck import read_deck
-    if not Path(path).is_file():
+    if not Path(path).exists():
         raise UsageError(f"deck file '{path}' not found")
-    return read_deck(path, overrides)
+    return read_deck(path, overrides)       # names a folder or an unreadable file
 
 
 def _output_dir(deck, args):
@@ -223,8 +223,15 @@ def cmd_info(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose mistakes are one line (no usage block), exit status 2."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}; see '{self.prog} --help'\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="sphinxpy", description="Smooth particle hydrodynamics for solids under shock.")
     parser.add_argument("--version", action="version", version=f"sphinxpy {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
