@@ -187,7 +187,9 @@ def cmd_restart(args) -> int:
     overrides = list(args.set) + ([f"time.stop={args.stop!r} us"] if args.stop is not None else [])
     deck = parse_deck_text(data.deck_text, filename=data.deck_path or str(src),
                            overrides=overrides)
-    sim = Simulation(deck)
+    with warnings.catch_warnings():     # the run's set-up warned; the restore replaces it
+        warnings.simplefilter("ignore")
+        sim = Simulation(deck)
     try:
         restore(sim, data)
     except RestartError as exc:

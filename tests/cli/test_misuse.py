@@ -53,3 +53,19 @@ def test_non_utf8_bytes_name_the_line(tmp_path, capsys):
     (tmp_path / "latin1.deck").write_bytes(SOD + b"$ caf\xe9\n")
     line = one_line_error(capsys, ["check", str(tmp_path / "latin1.deck")])
     assert "latin1.deck:21" in line and "0xe9" in line and "UTF-8" in line, line
+
+
+def test_restart_does_not_repeat_the_set_up_warnings(tmp_path, capsys):
+    """The set-up's warnings (here overlapping bodies) are the run's: the restart, whose
+    state replaces the set-up, does not repeat them (it named the stored canonical deck's
+    lines as if they were the deck file's)."""
+    deck = tmp_path / "overlap.deck"
+    deck.write_text(SOD.decode().replace("lower =  0.0  upper = 1.0", "lower = -0.1  upper = 1.0")
+                    .replace("stop = 0.2", "stop = 0.01")
+                    .replace("every = 0.05", "every = 0.005  restart_every = 0.005"))
+    out = tmp_path / "run"
+    assert main(["run", str(deck), "-o", str(out), "-q"]) == 0
+    assert "replaces" in capsys.readouterr().err, "the deck's bodies do not overlap"
+    assert main(["restart", str(out), "--stop", "0.02", "-q"]) == 0
+    err = capsys.readouterr().err
+    assert "replaces" not in err, f"the restart repeats the set-up warning: {err}"
