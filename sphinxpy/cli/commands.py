@@ -36,9 +36,9 @@ class UsageError(SphinxError):
 
 def _load_deck(path: str, overrides=()):
     from sphinxpy.deck import read_deck
-    if not Path(path).is_file():
+    if not Path(path).exists():
         raise UsageError(f"deck file '{path}' not found")
-    return read_deck(path, overrides)
+    return read_deck(path, overrides)       # names a folder or an unreadable file
 
 
 def _output_dir(deck, args):
@@ -181,11 +181,15 @@ def cmd_restart(args) -> int:
         raise UsageError(str(exc)) from None
     if note:
         print(f"sphinxpy: warning: {note}", file=sys.stderr)
+    for notice in data.notes:
+        print(f"sphinxpy: notice: {notice}", file=sys.stderr)
     src = data.path
     overrides = list(args.set) + ([f"time.stop={args.stop!r} us"] if args.stop is not None else [])
     deck = parse_deck_text(data.deck_text, filename=data.deck_path or str(src),
                            overrides=overrides)
-    sim = Simulation(deck)
+    with warnings.catch_warnings():     # the run's set-up warned; the restore replaces it
+        warnings.simplefilter("ignore")
+        sim = Simulation(deck)
     try:
         restore(sim, data)
     except RestartError as exc:
@@ -221,8 +225,15 @@ def cmd_info(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose mistakes are one line (no usage block), exit status 2."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}; see '{self.prog} --help'\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="sphinxpy", description="Smooth particle hydrodynamics for solids under shock.")
     parser.add_argument("--version", action="version", version=f"sphinxpy {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
