@@ -157,20 +157,14 @@ contains
   real(dp), intent(in) :: dt
   type(half_step), intent(inout) :: hs
   integer, intent(in) :: i
-  real(dp) :: deps, dwp, trial(6)
-  integer :: k
-  k = ps%mat(i) + 1
-  trial = ps%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
-  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
-                      ps%eps_p(i), ps%epsdot_p(i), ps%w_p(i), trial, 0.5_dp*dt, hs%s(:,i), &
-                      deps, dwp)
+  real(dp) :: deps, dwp, s(6)
+  call strength_half_kick(ps, mt, dt, i, ps%s(:,i), ps%eps_p(i), ps%w_p(i), hs%s(:,i), &
+                          deps, dwp)
   hs%eps_p(i) = ps%eps_p(i) + deps
   hs%w_p(i) = ps%w_p(i) + dwp
   ! the predicted S, with the yield of t^n (eps_p^n) and the hardness of W_p^{n+1/2}
-  trial = hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
-  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
-                      ps%eps_p(i), ps%epsdot_p(i), hs%w_p(i), trial, 0.5_dp*dt, ps%s(:,i), &
-                      deps, dwp)
+  call strength_half_kick(ps, mt, dt, i, hs%s(:,i), ps%eps_p(i), hs%w_p(i), s, deps, dwp)
+  ps%s(:,i) = s
  end subroutine strength_predict
 
  !> Strength, second half kick of particle i: S^{n+1}, eps_p^{n+1}, its rate over the step,
@@ -181,16 +175,30 @@ contains
   real(dp), intent(in) :: dt
   type(half_step), intent(in) :: hs
   integer, intent(in) :: i
-  real(dp) :: deps, dwp, trial(6)
-  integer :: k
-  k = ps%mat(i) + 1
-  trial = hs%s(:,i) + 0.5_dp*dt*ps%dsdt(:,i)
-  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
-                      hs%eps_p(i), ps%epsdot_p(i), hs%w_p(i), trial, 0.5_dp*dt, ps%s(:,i), &
-                      deps, dwp)
+  real(dp) :: deps, dwp, s(6)
+  call strength_half_kick(ps, mt, dt, i, hs%s(:,i), hs%eps_p(i), hs%w_p(i), s, deps, dwp)
+  ps%s(:,i) = s
   ps%epsdot_p(i) = (hs%eps_p(i) + deps - ps%eps_p(i))/dt
   ps%eps_p(i) = hs%eps_p(i) + deps
   ps%w_p(i) = hs%w_p(i) + dwp
  end subroutine strength_correct
+
+ !> One strength half kick of particle i (eq. 12, then the return of eqs. 15-17 or the
+ !! Bodner-Partom relaxation): S = the corrected s0 + dt/2 dS/dt [Mbar], with the yield of
+ !! the plastic strain eps_p and the hardness of the plastic work w_p [Mbar]; deps and
+ !! dwp [Mbar] are what the correction adds to them.
+ pure subroutine strength_half_kick(ps, mt, dt, i, s0, eps_p, w_p, s, deps, dwp)
+  type(particle_state), intent(in) :: ps
+  type(material_table), intent(in) :: mt
+  real(dp), intent(in) :: dt                 !< the step [us]
+  integer, intent(in) :: i
+  real(dp), intent(in) :: s0(6), eps_p, w_p
+  real(dp), intent(out) :: s(6), deps, dwp
+  integer :: k
+  k = ps%mat(i) + 1
+  call plastic_update(mt%strength_id(k), mt%strength_par(:,k), ps%rho(i), ps%p(i), ps%e(i), &
+                      eps_p, ps%epsdot_p(i), w_p, s0 + 0.5_dp*dt*ps%dsdt(:,i), 0.5_dp*dt, s, &
+                      deps, dwp)
+ end subroutine strength_half_kick
 
 end module step_leapfrog
