@@ -10,6 +10,8 @@ h / v_sig and the acceleration limit sqrt(h / |a|).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sphinxpy.keywords import POSITIVE, Param, Range, Section
@@ -39,6 +41,9 @@ WATCH_WIDTH = 6 + 2 * WATCH_MATERIALS
 DEFAULT_KERNEL = "quintic"
 KERNEL_H_OVER_DX = {"cubic": 2.0, "quintic": 1.1, "wendland-c2": 2.0, "wendland-c4": 1.8,
                     "wendland-c6": 2.2}
+#: The most neighbours per particle a deck may ask for through h_over_dx: 20,000 is a reach
+#: of 17 dx in 3D, 80 dx in 2D and 10,000 dx in 1D, far beyond any useful smoothing.
+MAX_NEIGHBOURS = 20_000
 
 TIME = Section("time", "Time stepping.", required=True, params=(
     Param("stop", "real", "End time of the run.", dimension="time", range=POSITIVE,
@@ -96,8 +101,8 @@ def _lattice_volume_factor(deck):
 
 def _check_resolution(deck):
     """Refuse an h_over_dx at which a particle of a lattice has no neighbour (the support
-    R h of the deck's kernel within the spacing dx); warn below 1, where its sums have few
-    terms."""
+    R h of the deck's kernel within the spacing dx) or more than MAX_NEIGHBOURS (the
+    support's volume in units of dx^d); warn below 1, where its sums have few terms."""
     import warnings
 
     from sphinxpy import kernels
@@ -111,6 +116,14 @@ def _check_resolution(deck):
                         "not the next particle at dx)", *res.site_of("h_over_dx"), "h_over_dx",
                         f"use h_over_dx = {KERNEL_H_OVER_DX[deck.section('hydro')['kernel']]:g}, the "
                         "kernel's default")
+    neighbours = math.pi ** (deck.ndim / 2) / math.gamma(deck.ndim / 2 + 1) * (support * eta) ** deck.ndim
+    if neighbours > MAX_NEIGHBOURS:
+        raise DeckError(f"resolution: h_over_dx = {eta:g} gives about {neighbours:.3g} neighbours "
+                        f"per particle in {deck.ndim}d (the kernel reaches {support * eta:.3g} dx), "
+                        f"more than {MAX_NEIGHBOURS} that any SPH sum needs", *res.site_of("h_over_dx"),
+                        "h_over_dx", f"use h_over_dx = "
+                        f"{KERNEL_H_OVER_DX[deck.section('hydro')['kernel']]:g}, the kernel's "
+                        "default (a smoother field wants a smaller dx, not a wider kernel)")
     if eta < 1.0:
         reach = np.arange(-int(support * eta) - 1, int(support * eta) + 2)
         grid = np.meshgrid(*[reach] * deck.ndim, indexing="ij")

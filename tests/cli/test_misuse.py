@@ -69,3 +69,14 @@ def test_restart_does_not_repeat_the_set_up_warnings(tmp_path, capsys):
     assert main(["restart", str(out), "--stop", "0.02", "-q"]) == 0
     err = capsys.readouterr().err
     assert "replaces" not in err, f"the restart repeats the set-up warning: {err}"
+
+
+@pytest.mark.parametrize("deck, eta", [("sedov_3d.deck", "30"), ("noh_spherical_rz.deck", "1e9")])
+def test_a_kernel_wider_than_any_sum_needs_is_refused_at_its_line(tmp_path, capsys, deck, eta):
+    text = (DECKS / deck).read_text().replace("h_over_dx = 1.5", f"h_over_dx = {eta}")
+    path = tmp_path / deck
+    path.write_text(text)
+    line = one_line_error(capsys, ["check", str(path)])
+    row = next(n for n, s in enumerate(text.splitlines(), 1) if s.startswith("resolution"))
+    assert f"{deck}:{row}: resolution: h_over_dx = {float(eta):g} gives about" in line, line
+    assert "use h_over_dx" in line, line

@@ -450,8 +450,12 @@ V1 = Path(__file__).resolve().parents[1] / "data"
 #: physical fields agree to round-off; and since the pair-volume form of the SPH equations
 #: today's first half of the flyer's run differs from 0.1.0's at the shock (measured: x 4.0e-6,
 #: v 2.7e-4, rho 2.6e-5, e 4.8e-3, S 7.2e-3 of their sizes), so 1e-2 there (a field misread
-#: gives order 1).
-V1_TOLERANCE = {"restart_v1_sod.h5": 1e-12, "restart_v1_flyer_jc.h5": 1e-2}
+#: gives order 1).  The Sod deck's smoothing = density h now carries the lattice factor
+#: (1 + eps)^(1/d) (docs/numerics-changes.md, 2026-12-15), which the file's h of 0.1.0 lacks:
+#: the continued run starts from the old h, the uninterrupted one from the new, and they
+#: differ at the shock (measured: x 8.6e-5, v 1.2e-3, rho 7.9e-4, h 9.0e-4, a 3.3e-3), so
+#: 1e-2 there as well.
+V1_TOLERANCE = {"restart_v1_sod.h5": 1e-2, "restart_v1_flyer_jc.h5": 1e-2}
 
 
 @pytest.mark.parametrize("name", sorted(V1_TOLERANCE))
