@@ -57,6 +57,11 @@ MODELS = ["spall_1d", "spall_1d_benz_asphaug", "spall_1d_grady_kipp", "spall_1d_
 EVERY = 0.002                  # us between samples
 
 
+def acoustic_strength(top, low):
+    """rho0 c0 Delta u / 2 [Mbar] of a free-surface pull-back from top to low [m/s]."""
+    return 0.5 * RHO0 * C0 * (top - low) * 1e-4
+
+
 def deck_text(name, *changes):
     text = (DECKS / f"{name}.deck").read_text()
     for old, new in changes:
@@ -177,7 +182,7 @@ def test_spall_plane_opens_where_wave_interaction_predicts(name):
     top, low, t_low = pullback(times, u)
     k = int(np.searchsorted(times, t_low))
     rise = u[k:].max() - low
-    sigma_fs = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    sigma_fs = acoustic_strength(top, low)
     print(f"{name}: openings at x0 = {np.round(opened, 4)} cm, predicted {plane:.4f} cm "
           f"(failing first at {t_first:.3f} us); free surface {top:.1f} -> {low:.1f} m/s, "
           f"spall signal +{rise:.1f} m/s; rho0 c0 du/2 = {sigma_fs * 100:.2f} GPa")
@@ -225,7 +230,7 @@ def test_spall_strength_from_the_pullback_of_a_triangular_pulse():
     for dx in (0.002, 0.001):
         _, _, times, u = run(triangular_pulse(dx), 1.6)
         top, low, _ = pullback(times, u)
-        sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+        sigma = acoustic_strength(top, low)
         errors.append(sigma / 0.03 - 1.0)
         print(f"dx = {dx} cm: free surface {top:.1f} -> {low:.1f} m/s, rho0 c0 du/2 = "
               f"{sigma * 100:.2f} GPa against p_min = 3 GPa ({errors[-1]:+.1%})")
@@ -287,7 +292,7 @@ def test_sphsf_spall_strength_is_its_failure_tension_at_the_runs_strain_rate():
     weakest = float(initial.flaws[initial.flaws_start[k]])
     _, _, times, u = run(text, 1.6)
     top, low, _ = pullback(times, u)
-    sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    sigma = acoustic_strength(top, low)
     error = sigma / threshold - 1.0
     rate = 0.06 / (RHO0 * C0 * 0.2)
     print(f"SPHSF pulse (tail strain rate {rate * 1e6:.2e} 1/s): first failure at x0 = "
@@ -466,7 +471,7 @@ def test_acoustic_spall_strength_minimum_pressure():
     p_min + 2Y/3.  Measured: -10.1 % (the exact solution: -6.8 % at 0.001 cm)."""
     _, _, times, u = run(acoustic_pulse("spall_1d_min_pressure", 0.001), 1.6)
     top, low, _ = pullback(times, u)
-    sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    sigma = acoustic_strength(top, low)
     threshold = FIXED["spall_1d_min_pressure"] + 2.0 * YIELD_LOW / 3.0
     error = sigma / threshold - 1.0
     print(f"acoustic pulse, minimum pressure: free surface {top:.1f} -> {low:.1f} m/s, "
@@ -491,7 +496,7 @@ def test_acoustic_spall_strength_of_every_model(name):
     threshold = float(load[k])
     _, _, times, u = run(text, 1.6)
     top, low, _ = pullback(times, u)
-    sigma = 0.5 * RHO0 * C0 * (top - low) * 1e-4
+    sigma = acoustic_strength(top, low)
     error = sigma / threshold - 1.0
     print(f"{name}, acoustic pulse: threshold {threshold * 100:.3f} GPa (first failure at "
           f"x0 = {x0[k]:.4f} cm, t = {first[k]:.3f} us); free surface {top:.1f} -> {low:.1f} "
