@@ -200,7 +200,8 @@ end subroutine summation_density
 subroutine mls_gradient(n, ndim, order, x, v, h, gradv, phisum, gphisum, used, kern)
  use sph_kinds, only: i8
  use neigh_cells, only: build_neighbours
- use sph_mls, only: mls_kinematics, mls_shape_sums, basis_size
+ use sph_mls, only: mls_shape_sums, basis_size
+ use sph_mls_kinematics, only: mls_kinematics
  use bnd_ghosts, only: ghost_list
  use pair_kernel, only: pair_kernel_t, kernel_choice
  use damage_pairs, only: pair_rule

@@ -25,7 +25,8 @@ module step_derivs
  use neigh_cells, only: neighbour_list, update_neighbours
  use bnd_ghosts, only: ghost_list, ghost_int_columns
  use sph_kinematics, only: kinematics
- use sph_mls, only: mls_kinematics, basis_size, mls_ghost_coefficients, stiffness_max
+ use sph_mls, only: basis_size, mls_ghost_coefficients, stiffness_max
+ use sph_mls_kinematics, only: mls_kinematics
  use viscosity, only: viscosity_params
  use pair_cache, only: force_cache, build_force_cache
  use pair_kernel, only: pair_kernel_t, kernel_choice

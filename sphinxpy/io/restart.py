@@ -171,8 +171,8 @@ def restore(sim, data: RestartData) -> None:
                                f"{a.shape} {a.dtype}, expected {target.shape} {target.dtype}")
         target[...] = a
     if data.recomputed:         # fields the file predates, from the set-up of the same deck
-        rows = np.searchsorted(sim.state.id, st.id, sorter=np.argsort(sim.state.id))
-        rows = np.argsort(sim.state.id)[rows]
+        order = np.argsort(sim.state.id)
+        rows = order[np.searchsorted(sim.state.id, st.id, sorter=order)]
         for key in data.recomputed:
             getattr(st, key)[...] = getattr(sim.state, key)[rows]
     st.t, st.dt, st.step = float(data.time), float(data.dt), int(data.step)
